@@ -1,0 +1,78 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tactex/hal/backend.hpp"
+#include "tactex/hal/kinematics.hpp"
+#include "tactex/hal/plugin_loader.hpp"
+
+namespace tactex::hal {
+
+class DifferentialIkAdapter;
+
+/// Owns one backend and enforces its lifecycle:
+/// unconfigured -configure-> inactive -activate-> active -deactivate-> inactive.
+/// Any call in the wrong state returns Status::WrongState and does nothing.
+/// A backend fault moves the handle to kFault; only Deactivate is allowed then.
+/// Cartesian commands go to the backend's native capability when it has one,
+/// otherwise through a differential IK adapter over the joint interface.
+class HardwareHandle final {
+ public:
+  enum class State { kUnconfigured, kInactive, kActive, kFault };
+
+  explicit HardwareHandle(LoadedBackend loaded);
+  ~HardwareHandle();
+  HardwareHandle(const HardwareHandle&) = delete;
+  HardwareHandle& operator=(const HardwareHandle&) = delete;
+
+  State state() const { return state_; }
+  const std::string& backend_name() const { return name_; }
+  bool has_native_cartesian() const;
+
+  Status Configure(const BackendConfig& config);
+  Status Activate();
+  Status Deactivate();
+
+  Status ReadJoints(JointState* out);
+  Status WriteJoints(const JointCommand& cmd);
+  Status ReadPads(std::vector<PadReading>* out);
+  Status WriteCartesian(const CartesianCommand& cmd);
+  Status Advance();
+  double Now() const;
+
+  /// Ground truth if the backend has one (simulation); never for control.
+  const GroundTruthInterface* ground_truth() const;
+  const HandDescription& hand() const { return *hand_; }
+  const Kinematics& kinematics() const { return *kinematics_; }
+
+ private:
+  Status Require(State s, const char* call) const;
+  Status Track(Status s);  // moves to kFault on backend faults
+
+  LoadedBackend loaded_;
+  std::string name_;
+  State state_ = State::kUnconfigured;
+  std::shared_ptr<const HandDescription> hand_;
+  std::unique_ptr<Kinematics> kinematics_;
+  std::unique_ptr<DifferentialIkAdapter> ik_;
+};
+
+const char* StateName(HardwareHandle::State s);
+
+/// Realises Cartesian commands on a joint-only backend: reads joint state,
+/// solves the damped-least-squares differential IK, writes joint velocities.
+class DifferentialIkAdapter final : public CartesianInterface {
+ public:
+  DifferentialIkAdapter(const Kinematics& kin, JointInterface* joints, DifferentialIkParams p = {});
+  Status WriteCartesian(const CartesianCommand& cmd) override;
+
+ private:
+  const Kinematics& kin_;
+  JointInterface* joints_;
+  DifferentialIkParams params_;
+};
+
+}  // namespace tactex::hal
