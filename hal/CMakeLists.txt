@@ -4,6 +4,7 @@ add_library(tactex_hal SHARED
   src/urdf_parser.cpp
   src/hand_description.cpp
   src/kinematics.cpp
+  src/ik_solve.cpp
   src/plugin_loader.cpp
   src/hardware_handle.cpp
   src/ik_adapter.cpp

@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -131,6 +132,11 @@ class HandDescription {
   int root_link_ = -1;
   int tcp_rcp_ = -1;
   Eigen::VectorXd home_q_;
+  // raw extension data, resolved in Finalize
+  std::vector<std::string> arm_joint_names_;
+  std::string palm_joint_name_;
+  std::vector<std::pair<std::string, double>> home_positions_;
+  std::vector<std::pair<std::string, std::string>> rcp_pad_names_;
 };
 
 }  // namespace tactex::hal

@@ -1,0 +1,127 @@
+#include "tactex/hal/hardware_handle.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tactex::hal {
+
+const char* StateName(HardwareHandle::State s) {
+  switch (s) {
+    case HardwareHandle::State::kUnconfigured: return "unconfigured";
+    case HardwareHandle::State::kInactive: return "inactive";
+    case HardwareHandle::State::kActive: return "active";
+    case HardwareHandle::State::kFault: return "fault";
+  }
+  return "unknown";
+}
+
+HardwareHandle::HardwareHandle(LoadedBackend loaded) : loaded_(std::move(loaded)) {
+  if (!loaded_.backend) throw std::invalid_argument("HardwareHandle: no backend");
+  name_ = loaded_.backend->name();
+}
+
+HardwareHandle::~HardwareHandle() {
+  if (state_ == State::kActive || state_ == State::kFault) loaded_.backend->OnDeactivate();
+  ik_.reset();
+  // the backend must die before its library is unloaded
+  loaded_.backend.reset();
+}
+
+bool HardwareHandle::has_native_cartesian() const { return loaded_.backend->cartesian() != nullptr; }
+
+Status HardwareHandle::Require(State s, const char* call) const {
+  if (state_ == s) return Status::Ok();
+  return Status::WrongState(std::string(call) + " needs state " + StateName(s) + ", backend '" + name_ +
+                            "' is " + StateName(state_));
+}
+
+Status HardwareHandle::Track(Status s) {
+  if (s.code() == Status::Code::kFault) state_ = State::kFault;
+  return s;
+}
+
+Status HardwareHandle::Configure(const BackendConfig& config) {
+  if (state_ != State::kUnconfigured && state_ != State::kInactive) return Require(State::kUnconfigured, "Configure");
+  if (!config.hand) return Status::InvalidArgument("BackendConfig.hand is null");
+  Status s = loaded_.backend->OnConfigure(config);
+  if (!s.ok()) return s;
+  hand_ = config.hand;
+  kinematics_ = std::make_unique<Kinematics>(hand_);
+  if (!loaded_.backend->joints() || !loaded_.backend->pads()) {
+    return Status::Unsupported("backend '" + name_ + "' provides no joint or tactile interface");
+  }
+  ik_.reset();
+  if (!loaded_.backend->cartesian()) {
+    DifferentialIkParams p;
+    p.dt = config.control_period_s;
+    ik_ = std::make_unique<DifferentialIkAdapter>(*kinematics_, loaded_.backend->joints(), p);
+  }
+  state_ = State::kInactive;
+  return Status::Ok();
+}
+
+Status HardwareHandle::Activate() {
+  if (Status s = Require(State::kInactive, "Activate"); !s.ok()) return s;
+  Status s = loaded_.backend->OnActivate();
+  if (s.ok()) state_ = State::kActive;
+  return Track(s);
+}
+
+Status HardwareHandle::Deactivate() {
+  if (state_ != State::kActive && state_ != State::kFault) return Require(State::kActive, "Deactivate");
+  Status s = loaded_.backend->OnDeactivate();
+  state_ = State::kInactive;
+  return s;
+}
+
+Status HardwareHandle::ReadJoints(JointState* out) {
+  if (Status s = Require(State::kActive, "ReadJoints"); !s.ok()) return s;
+  return Track(loaded_.backend->joints()->ReadJoints(out));
+}
+
+Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
+  if (Status s = Require(State::kActive, "WriteJoints"); !s.ok()) return s;
+  const auto n = static_cast<size_t>(hand_->num_dofs());
+  if (cmd.mode.size() != n || static_cast<size_t>(cmd.target.size()) != n ||
+      static_cast<size_t>(cmd.max_effort.size()) != n) {
+    return Status::InvalidArgument("JointCommand: mode/target/max_effort must have " + std::to_string(n) + " entries");
+  }
+  if (!cmd.target.allFinite() || !cmd.max_effort.allFinite()) {
+    return Status::InvalidArgument("JointCommand: target or max_effort is not finite");
+  }
+  return Track(loaded_.backend->joints()->WriteJoints(cmd));
+}
+
+Status HardwareHandle::ReadPads(std::vector<PadReading>* out) {
+  if (Status s = Require(State::kActive, "ReadPads"); !s.ok()) return s;
+  return Track(loaded_.backend->pads()->ReadPads(out));
+}
+
+Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
+  if (Status s = Require(State::kActive, "WriteCartesian"); !s.ok()) return s;
+  for (const auto& r : cmd.rcps) {
+    if (r.rcp < 0 || r.rcp >= static_cast<int>(hand_->rcps().size())) {
+      return Status::InvalidArgument("CartesianCommand: rcp index " + std::to_string(r.rcp) + " out of range [0, " +
+                                     std::to_string(hand_->rcps().size() - 1) + "]");
+    }
+    if (!r.v_W.allFinite() || !std::isfinite(r.max_force)) {
+      return Status::InvalidArgument("CartesianCommand: velocity of rcp '" + hand_->rcps()[r.rcp].name + "' is not finite");
+    }
+  }
+  if (cmd.palm.enabled && (!cmd.palm.n_target_W.allFinite() || cmd.palm.n_target_W.norm() < 1e-9)) {
+    return Status::InvalidArgument("CartesianCommand: palm.n_target_W must be a finite non-zero vector");
+  }
+  CartesianInterface* c = loaded_.backend->cartesian();
+  return Track(c ? c->WriteCartesian(cmd) : ik_->WriteCartesian(cmd));
+}
+
+Status HardwareHandle::Advance() {
+  if (Status s = Require(State::kActive, "Advance"); !s.ok()) return s;
+  return Track(loaded_.backend->Advance());
+}
+
+double HardwareHandle::Now() const { return loaded_.backend->Now(); }
+
+const GroundTruthInterface* HardwareHandle::ground_truth() const { return loaded_.backend->ground_truth(); }
+
+}  // namespace tactex::hal

@@ -1,0 +1,42 @@
+#include <cmath>
+
+#include "tactex/hal/hardware_handle.hpp"
+
+namespace tactex::hal {
+
+JointCommand JointCommand::Uniform(Mode m, const Eigen::VectorXd& target) {
+  JointCommand c;
+  c.mode.assign(static_cast<size_t>(target.size()), m);
+  c.target = target;
+  c.max_effort = Eigen::VectorXd::Zero(target.size());
+  return c;
+}
+
+DifferentialIkAdapter::DifferentialIkAdapter(const Kinematics& kin, JointInterface* joints, DifferentialIkParams p)
+    : kin_(kin), joints_(joints), params_(p) {
+  params_.Validate();
+}
+
+Status DifferentialIkAdapter::WriteCartesian(const CartesianCommand& cmd) {
+  JointState js;
+  if (Status s = joints_->ReadJoints(&js); !s.ok()) return s;
+  const KinematicsState ks = kin_.Forward(js.position);
+  std::vector<RcpVelocityTask> tasks;
+  tasks.reserve(cmd.rcps.size());
+  for (const auto& r : cmd.rcps) tasks.push_back({r.rcp, r.v_W, 1.0});
+  PalmOrientationTask palm;
+  if (cmd.palm.enabled) {
+    // angular velocity turning the palm normal toward the target (IV.F)
+    const Eigen::Vector3d n = kin_.PalmNormal(ks);
+    const Eigen::Vector3d t = cmd.palm.n_target_W.normalized();
+    const Eigen::Vector3d axis = n.cross(t);
+    const double angle = std::atan2(axis.norm(), n.dot(t));
+    palm.w_W = axis.norm() > 1e-9 ? Eigen::Vector3d(axis.normalized() * angle * cmd.palm.gain) : Eigen::Vector3d::Zero();
+    palm.weight = 0.05;  // orientation is a weak, superimposed task
+  }
+  const Eigen::VectorXd qd = kin_.SolveVelocities(ks, tasks, cmd.palm.enabled ? &palm : nullptr, params_);
+  JointCommand jc = JointCommand::Uniform(JointCommand::Mode::kVelocity, qd);
+  return joints_->WriteJoints(jc);
+}
+
+}  // namespace tactex::hal
