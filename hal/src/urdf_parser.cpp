@@ -252,6 +252,15 @@ std::shared_ptr<const HandDescription> UrdfParser::Parse(const std::string& xml)
       if (!ln) Fail("joint '" + jn + "'", std::string("has no <") + tag + " link=...>");
       if (!link_names.count(ln)) Fail("joint '" + jn + "'", std::string(tag) + " link '" + ln + "' is not defined");
     }
+    for (const char* tag : {"limit", "dynamics"}) {
+      const XMLElement* e = j->FirstChildElement(tag);
+      for (const tinyxml2::XMLAttribute* a = e ? e->FirstAttribute() : nullptr; a; a = a->Next()) {
+        double v = 0.0;
+        if (a->QueryDoubleValue(&v) != tinyxml2::XML_SUCCESS || !std::isfinite(v)) {
+          Fail("joint '" + jn + "' <" + tag + ">", std::string(a->Name()) + " '" + a->Value() + "' is not a finite number");
+        }
+      }
+    }
   }
 
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
