@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Turns one exploration's outputs into PNG figures like the paper's Fig. 5/6.
+
+usage: tactex_plot.py OUTDIR
+
+Reads OUTDIR/progress.csv, OUTDIR/events.csv, OUTDIR/cloud.ply (or .pcd, ASCII),
+OUTDIR/attractive_remaining.csv and OUTDIR/report.json when present, and writes
+OUTDIR/progress.png (contacts and visited attractive sources per step),
+OUTDIR/reconfiguration.png (filtered nu_rcp, nu_tcp, thresholds, start/end
+marks) and OUTDIR/cloud.png (final cloud from three viewpoints: P_r blue,
+remaining P_a red, the true surface faintly where known). Renders headless.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows, *names, cast=float):
+    for n in names:
+        if rows and n in rows[0]:
+            return np.array([cast(r[n]) for r in rows])
+    return None
+
+
+def read_points(outdir):
+    """Points of the contact cloud from an ASCII PLY or PCD file."""
+    for name in ("cloud.ply", "cloud.pcd"):
+        path = os.path.join(outdir, name)
+        if not os.path.exists(path):
+            continue
+        with open(path, "rb") as f:
+            raw = f.read()
+        text = raw.decode("latin-1")
+        if name.endswith(".ply") and "format ascii" in text[:400]:
+            header, body = text.split("end_header", 1)
+            n = next(int(l.split()[2]) for l in header.splitlines() if l.startswith("element vertex"))
+            rows = [l.split() for l in body.strip().splitlines()[:n]]
+            return np.array([[float(v) for v in r[:3]] for r in rows]) if rows else np.zeros((0, 3))
+        if name.endswith(".pcd") and "DATA ascii" in text[:1000]:
+            body = text.split("DATA ascii", 1)[1].strip().splitlines()
+            return np.array([[float(v) for v in l.split()[:3]] for l in body]) if body else np.zeros((0, 3))
+    return np.zeros((0, 3))
+
+
+def surface_points(obj):
+    """A faint sampling of the true surface for analytic objects."""
+    if not obj:
+        return None
+    kind = obj.get("kind")
+    pose = obj.get("pose", [0, 0, 0, 0, 0, 0])
+    x, y, z, roll, pitch, yaw = pose
+    cr, sr, cp, sp, cy, sy = map(lambda f, a: f(a), [math.cos, math.sin] * 3,
+                                 [roll, roll, pitch, pitch, yaw, yaw])
+    R = np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                  [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                  [-sp, cp * sr, cp * cr]])
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 40), np.linspace(0, np.pi, 20))
+    if kind == "sphere":
+        r = obj["radius"]
+        p = np.stack([r * np.cos(u) * np.sin(v), r * np.sin(u) * np.sin(v), r * np.cos(v)], -1)
+    elif kind in ("cylinder", "capsule"):
+        r, h = obj["radius"], obj["length"] / 2
+        t = np.linspace(-h, h, 20)
+        uu, tt = np.meshgrid(np.linspace(0, 2 * np.pi, 40), t)
+        p = np.stack([r * np.cos(uu), r * np.sin(uu), tt], -1)
+    else:
+        return None
+    p = p.reshape(-1, 3) @ R.T + np.array([x, y, z])
+    return p
+
+
+def plot_progress(outdir, prog, report):
+    steps = column(prog, "step")
+    contacts = column(prog, "contacts")
+    remaining = column(prog, "attractive_remaining")
+    if steps is None:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(steps, contacts, color="tab:blue", label="contacts")
+    ax.set_xlabel("step")
+    ax.set_ylabel("contacts", color="tab:blue")
+    if remaining is not None:
+        initial = report.get("attractive_initial", remaining[0] if len(remaining) else 0)
+        ax2 = ax.twinx()
+        ax2.plot(steps, initial - remaining, color="tab:red", label="visited attractive sources")
+        ax2.set_ylabel("visited attractive sources", color="tab:red")
+        ax2.set_ylim(0, max(initial, 1))
+    ax.set_title("Exploration progress: %s" % report.get("scene", os.path.basename(outdir)))
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "progress.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_reconfiguration(outdir, prog, events, report):
+    steps = column(prog, "step")
+    nu_tcp = column(prog, "nu_tcp", "nu_tcp_mps")
+    nu_rcp = column(prog, "nu_rcp", "nu_rcp_mps")
+    if steps is None or nu_tcp is None:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(steps, nu_rcp, color="tab:blue", lw=0.8, label=r"$\nu_{rcp}$")
+    ax.plot(steps, nu_tcp, color="tab:red", lw=0.8, label=r"$\nu_{tcp}$")
+    th = report.get("thresholds", {})
+    styles = {"nu_tcp_min": ("black", r"$\nu_{tcp}^{min}$"), "nu_rcp_min": ("dimgray", r"$\nu_{rcp}^{min}$"),
+              "nu_tcp_max": ("green", r"$\nu_{tcp}^{max}$"), "nu_rcp2_min": ("blue", r"$\nu_{rcp,2}^{min}$")}
+    for key, (color, label) in styles.items():
+        if key in th:
+            ax.axhline(th[key], color=color, lw=0.8, ls="--", label=label)
+    for e in events:
+        kind = e.get("kind", "")
+        s = float(e.get("step", 0))
+        if kind.endswith("start"):
+            ax.axvline(s, color="turquoise", lw=0.6)
+        elif kind.endswith("end"):
+            ax.axvline(s, color="black", lw=0.6)
+    ax.set_xlabel("step")
+    ax.set_ylabel("filtered speed [m/s]")
+    ax.set_title("Reconfiguration progress (%d reconfigurations)" %
+                 sum(1 for e in events if e.get("kind", "").endswith("start")))
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "reconfiguration.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_cloud(outdir, report):
+    pts = read_points(outdir)
+    pa = read_csv(os.path.join(outdir, "attractive_remaining.csv"))
+    pa = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in pa]) if pa else np.zeros((0, 3))
+    surf = surface_points(report.get("object"))
+    fig = plt.figure(figsize=(12, 4.2))
+    for i, (elev, azim) in enumerate([(20, -60), (20, 30), (-30, 120)]):
+        ax = fig.add_subplot(1, 3, i + 1, projection="3d")
+        if surf is not None:
+            ax.scatter(*surf.T, s=0.5, c="lightgray", alpha=0.3)
+        if len(pts):
+            ax.scatter(*pts.T, s=1.5, c="tab:blue", label="P_r (contacts)")
+        if len(pa):
+            ax.scatter(*pa.T, s=12, c="tab:red", label="P_a remaining")
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_box_aspect((1, 1, 1))
+        every = np.vstack([p for p in (pts, pa) if len(p)]) if (len(pts) or len(pa)) else np.zeros((1, 3))
+        c, r = every.mean(0), max(np.ptp(every, 0).max() / 2, 0.02)
+        ax.set_xlim(c[0] - r, c[0] + r)
+        ax.set_ylim(c[1] - r, c[1] + r)
+        ax.set_zlim(c[2] - r, c[2] + r)
+        ax.tick_params(labelsize=6)
+        if i == 0:
+            ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle("Final cloud: %d contacts, %d attractive sources left" % (len(pts), len(pa)))
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "cloud.png"), dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        sys.stderr.write("usage: tactex_plot.py OUTDIR  (a folder written by 'tactex explore')\n")
+        return 2
+    outdir = argv[1]
+    report_path = os.path.join(outdir, "report.json")
+    report = json.load(open(report_path)) if os.path.exists(report_path) else {}
+    prog = read_csv(os.path.join(outdir, "progress.csv"))
+    events = read_csv(os.path.join(outdir, "events.csv"))
+    if not prog:
+        sys.stderr.write("tactex_plot: %s has no progress.csv\n" % outdir)
+        return 1
+    plot_progress(outdir, prog, report)
+    plot_reconfiguration(outdir, prog, events, report)
+    plot_cloud(outdir, report)
+    print("figures written to %s: progress.png reconfiguration.png cloud.png" % outdir)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
