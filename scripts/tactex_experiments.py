@@ -1,0 +1,130 @@
+#!/usr/bin/python3
+"""Reproduces the paper's section V: runs every shipped scene (Fig. 5) through
+the exploration service, with the potential field strategy and with the naive
+baseline, plots each run and writes results.md and results.json.
+
+usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
+                             [--no-baseline] [--tactex PATH]
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def run(cmd, log_path):
+    with open(log_path, "w") as log:
+        t0 = time.time()
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        return rc, time.time() - t0
+
+
+def explore(tactex, scene, outdir, steps, strategy):
+    os.makedirs(outdir, exist_ok=True)
+    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--quiet"]
+    if steps:
+        cmd += ["--steps", str(steps)]
+    if strategy != "field":
+        cmd += ["--strategy", strategy]
+    rc, wall = run(cmd, os.path.join(outdir, "explore.log"))
+    if rc == 0:
+        subprocess.call([sys.executable, os.path.join(HERE, "tactex_plot.py"), outdir],
+                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    report = {}
+    path = os.path.join(outdir, "report.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            report = json.load(f)
+    return {"scene": scene, "strategy": strategy, "rc": rc, "wall_s": wall, "report": report, "dir": outdir}
+
+
+def row(r, paper):
+    rep = r["report"]
+    p = paper.get(r["scene"], {})
+    sim = rep.get("sim_time_s") or 0.0
+    wall = rep.get("wall_time_s") or r["wall_s"]
+    rec = rep.get("reconfigurations", {})
+    n_r = (rec.get("small", 0) + rec.get("large", 0)) if isinstance(rec, dict) else rec
+    return {
+        "scene": r["scene"], "strategy": r["strategy"], "state": rep.get("final_state", "FAILED rc=%d" % r["rc"]),
+        "attractive_initial": rep.get("attractive_initial"), "paper_attractive": p.get("paper_attractive"),
+        "reconfigurations": n_r, "paper_reconfigurations": p.get("paper_reconfigurations"),
+        "contacts": rep.get("contacts"), "coverage_5mm": rep.get("coverage_5mm"),
+        "mean_error_mm": rep.get("mean_error_mm"), "chamfer_mm": rep.get("chamfer_mm"),
+        "steps": rep.get("steps"), "wall_time_s": round(wall, 2),
+        "real_time_factor": round(sim / wall, 1) if wall > 0 and sim else None,
+    }
+
+
+def fmt(v, digits=1):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return ("%." + str(digits) + "f") % v
+    return str(v)
+
+
+def write_tables(out, rows):
+    with open(os.path.join(out, "results.json"), "w") as f:
+        json.dump(rows, f, indent=2)
+    lines = ["| scene | strategy | state | \\|P_a\\| (paper) | N_r (paper) | contacts | coverage 5 mm | "
+             "mean err mm | Chamfer mm | wall s | RTF |", "|" + "---|" * 11]
+    for r in rows:
+        cov = r["coverage_5mm"]
+        lines.append("| %s | %s | %s | %s (%s) | %s (%s) | %s | %s | %s | %s | %s | %s |" % (
+            r["scene"], r["strategy"], r["state"], fmt(r["attractive_initial"]), fmt(r["paper_attractive"]),
+            fmt(r["reconfigurations"]), fmt(r["paper_reconfigurations"]), fmt(r["contacts"]),
+            fmt(100 * cov if cov is not None else None) + (" %" if cov is not None else ""),
+            fmt(r["mean_error_mm"], 2), fmt(r["chamfer_mm"], 2), fmt(r["wall_time_s"]), fmt(r["real_time_factor"])))
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default="experiments")
+    ap.add_argument("--steps", type=int, default=0, help="step budget (0: the paper's 2500)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--scenes", default="", help="comma-separated subset of scene names")
+    ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--tactex", default=os.path.join(ROOT, "build", "apps", "tactex"))
+    a = ap.parse_args()
+    if a.steps < 0 or a.steps > 100000:
+        ap.error("--steps must be in [0, 100000]")
+    if a.jobs < 1 or a.jobs > 64:
+        ap.error("--jobs must be in [1, 64]")
+    if not os.access(a.tactex, os.X_OK):
+        ap.error("--tactex %s is not an executable (build first: scripts/build.sh)" % a.tactex)
+    listing = subprocess.check_output([a.tactex, "scenes", "--json"]).decode()
+    catalogue = {s["name"]: s for s in json.loads(listing)}
+    scenes = [s for s in a.scenes.split(",") if s] or list(catalogue)
+    unknown = [s for s in scenes if s not in catalogue]
+    if unknown:
+        ap.error("unknown scenes: %s (see 'tactex scenes')" % ", ".join(unknown))
+    strategies = ["field"] + ([] if a.no_baseline else ["naive"])
+    os.makedirs(a.out, exist_ok=True)
+    jobs = [(s, st) for st in strategies for s in scenes]
+    results = []
+    with cf.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        futs = [pool.submit(explore, a.tactex, s, os.path.join(a.out, st, s), a.steps, st) for s, st in jobs]
+        for f in cf.as_completed(futs):
+            r = f.result()
+            print("%-28s %-6s rc=%d %.1f s" % (r["scene"], r["strategy"], r["rc"], r["wall_s"]), flush=True)
+            results.append(r)
+    order = {(s, st): i for i, (s, st) in enumerate(jobs)}
+    results.sort(key=lambda r: order[(r["scene"], r["strategy"])])
+    rows = [row(r, catalogue) for r in results]
+    print(write_tables(a.out, rows))
+    print("results written to %s/results.md and results.json" % a.out)
+    return 0 if all(r["rc"] == 0 for r in results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
