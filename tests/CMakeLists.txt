@@ -22,3 +22,9 @@ foreach(sub sim_backend exploration dds apps)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# another CMake project can find_package(tactex) and link tactex::hal
+add_test(NAME cmake_find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
+          -DWORK=${CMAKE_BINARY_DIR}/consumer_test -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run_consumer.cmake)
+set_tests_properties(cmake_find_package_consumer PROPERTIES TIMEOUT 300)
