@@ -28,3 +28,8 @@ add_test(NAME cmake_find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
           -DWORK=${CMAKE_BINARY_DIR}/consumer_test -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run_consumer.cmake)
 set_tests_properties(cmake_find_package_consumer PROPERTIES TIMEOUT 300)
+
+# urdfdom's own checker accepts the shipped model
+find_program(CHECK_URDF check_urdf REQUIRED)
+add_test(NAME check_urdf_shipped_model COMMAND ${CHECK_URDF} ${CMAKE_SOURCE_DIR}/models/tactex_hand.urdf)
+set_tests_properties(check_urdf_shipped_model PROPERTIES PASS_REGULAR_EXPRESSION "Successfully Parsed XML")
