@@ -1,0 +1,41 @@
+find_package(PCL 1.13 REQUIRED COMPONENTS common io surface kdtree search)
+
+add_library(tactex_exploration SHARED
+  src/types.cpp
+  src/params.cpp
+  src/field.cpp
+  src/source_model.cpp
+  src/normal_estimator.cpp
+  src/velocity_decomposition.cpp
+  src/coupling.cpp
+  src/deadlock_detector.cpp
+  src/control_core.cpp
+  src/explorer.cpp
+  src/explorer_io.cpp
+  src/object_estimate.cpp
+  src/evaluation.cpp
+  src/cloud_io.cpp
+)
+add_library(tactex::exploration ALIAS tactex_exploration)
+set_target_properties(tactex_exploration PROPERTIES OUTPUT_NAME tactex_exploration
+  EXPORT_NAME exploration)
+target_include_directories(tactex_exploration PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# PCL stays private: only normal_estimator, evaluation and cloud_io include it
+target_include_directories(tactex_exploration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(tactex_exploration PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(tactex_exploration
+  PUBLIC tactex::hal
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SURFACE_LIBRARIES}
+          ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+install(TARGETS tactex_exploration EXPORT tactexTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(TACTEX_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(tactex_bench_exploration bench/bench_exploration.cpp)
+  target_link_libraries(tactex_bench_exploration PRIVATE tactex::exploration benchmark::benchmark)
+endif()

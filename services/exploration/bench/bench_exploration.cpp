@@ -1,0 +1,88 @@
+// Cost of one exploration control update (source bookkeeping, clustering,
+// gradients for all RCPs, hull normals) as contacts pile up on a sphere.
+#include <cmath>
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "tactex/exploration/control_core.hpp"
+
+namespace tactex::exploration {
+namespace {
+
+constexpr double kRadius = 0.05;
+
+Eigen::Vector3d OnSphere(std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  return kRadius * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+}
+
+// a core with `contacts` raw contacts spread over the sphere
+ControlCore MakeCore(const ExplorationParams& params, int contacts) {
+  ObjectEstimate est;
+  est.extents = Eigen::Vector3d::Constant(2 * kRadius);
+  ControlCore core(params, est);
+  std::mt19937 rng(42);
+  ControlInput fill;
+  for (int i = 0; i < contacts; ++i) fill.contacts.push_back({5, true, OnSphere(rng)});
+  ControlOutput out;
+  core.Update(fill, &out);
+  return core;
+}
+
+// five fingertips touching the sphere, the TCP above it, all pads reporting
+ControlInput MakeStep(std::mt19937& rng, int step) {
+  ControlInput in;
+  in.step = step;
+  in.p_tcp_W = Eigen::Vector3d(0.0, 0.0, 0.11);
+  for (int f = 0; f < 5; ++f) {
+    const Eigen::Vector3d c = OnSphere(rng);
+    FingerInput fi;
+    fi.finger = f;
+    fi.pad = f;
+    fi.p_W = c * (1.0 + 0.008 / kRadius);
+    fi.plane_normal_W = Eigen::Vector3d::UnitY();
+    in.fingers.push_back(fi);
+    in.contacts.push_back({f, false, c});
+  }
+  in.contacts.push_back({5, true, OnSphere(rng)});
+  return in;
+}
+
+void Run(benchmark::State& state, const ExplorationParams& params) {
+  const int n = static_cast<int>(state.range(0));
+  ControlCore core = MakeCore(params, n);
+  std::mt19937 rng(7);
+  ControlOutput out;
+  int step = 0;
+  for (auto _ : state) {
+    ControlInput in = MakeStep(rng, ++step);
+    core.Update(in, &out);
+    benchmark::DoNotOptimize(out.v_tcp_W);
+  }
+  state.counters["clusters"] = static_cast<double>(core.field().repulsive().num_clusters());
+}
+
+void BM_ControlUpdate_Window(benchmark::State& state) { Run(state, ExplorationParams{}); }
+
+void BM_ControlUpdate_Analytic(benchmark::State& state) {
+  ExplorationParams p;
+  p.velocity.analytic_gradient = true;
+  Run(state, p);
+}
+
+// the naive direct sum: no clustering (one cluster per contact)
+void BM_ControlUpdate_Unclustered(benchmark::State& state) {
+  ExplorationParams p;
+  p.field.cluster_cell = 1e-4;
+  Run(state, p);
+}
+
+BENCHMARK(BM_ControlUpdate_Window)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlUpdate_Analytic)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlUpdate_Unclustered)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace tactex::exploration
+
+BENCHMARK_MAIN();

@@ -1,0 +1,22 @@
+#pragma once
+
+#include "tactex/hal/object_spec.hpp"
+#include "tactex/exploration/types.hpp"
+
+namespace tactex::exploration {
+
+/// Noise added to a scene-derived estimate (simulation, paper V).
+struct EstimateNoise {
+  double position = 0.0;     ///< std dev per axis [m]
+  double orientation = 0.0;  ///< std dev of the rotation angle [rad]
+  double size = 0.0;         ///< relative std dev of each extent [-]
+  unsigned seed = 1;
+  void Validate() const;
+};
+
+/// The estimate a camera would give, taken from the scene: centre and
+/// orientation of the object frame, full extents of its box. Throws
+/// std::invalid_argument for meshes (extents unknown until loaded).
+ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateNoise& noise = {});
+
+}  // namespace tactex::exploration

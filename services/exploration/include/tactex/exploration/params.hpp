@@ -1,0 +1,123 @@
+#pragma once
+
+#include <array>
+
+namespace tactex::exploration {
+
+/// Attractive grid, repulsive sources and the dynamic field (paper IV.A, IV.B).
+struct FieldParams {
+  /// Nominal spacing of the attractive grid P_a [m]. Each box axis of extent e
+  /// gets round(e / grid_spacing) + 1 sources spanning it, which reproduces the
+  /// paper's |P_a| (64, 27, 36, 45, 27) for all its objects.
+  double grid_spacing = 0.0358;
+  /// Contacts count as "inside the exploration space" up to this far outside
+  /// the estimated box [m].
+  double exploration_margin = 0.02;
+  double C_a = 1.0;   ///< total attractive strength C_a [potential * m]
+  double k_P = 0.5;   ///< C_r = k_P C_a, 0 < k_P < 1
+  /// Softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2) [m]; keeps the
+  /// field bounded at a source (a contact lies on the fingertip itself).
+  double softening = 0.006;
+  /// An attractive source is deleted when a fingertip comes this close [m].
+  double d_min = 0.022;
+  /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
+  double cluster_cell = 0.008;
+  void Validate() const;  ///< throws std::invalid_argument naming the field
+};
+
+/// Velocity generation (paper IV.C).
+struct VelocityParams {
+  int window_n = 3;               ///< N of the N^3 potential window, odd >= 3
+  double window_spacing = 0.004;  ///< spacing of the window's grid points [m]
+  bool analytic_gradient = false; ///< exact gradient instead of the window (option)
+  double k_v = 0.004;             ///< eq. (2) gain [m/s per (potential/m)]
+  double v_max_rcp = 0.06;        ///< RCP speed limit [m/s]
+  double v_max_tcp = 0.03;        ///< TCP speed limit [m/s]
+  /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
+  std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
+  double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
+  double k_cs_perp = 1.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp
+  double rcp_max_force = 0.0;  ///< virtual actuator force limit [N], <= 0 backend default
+  double tcp_max_force = 0.0;  ///< [N], <= 0 backend default
+  void Validate() const;
+};
+
+/// Contact state and normal estimation (paper IV.D).
+struct ContactParams {
+  double normal_radius = 0.025;  ///< s: sources within s of the contact [m]
+  int max_hull_points = 24;      ///< cap on the nearest cluster centroids used
+  void Validate() const;
+};
+
+/// Deadlock detection and reconfiguration (paper IV.E). Speeds [m/s].
+struct DeadlockParams {
+  double filter_tau = 0.5;       ///< low-pass time constant [s]
+  double nu_tcp_min = 0.0025;    ///< deadlock when nu_tcp below ...
+  double nu_rcp_min = 0.004;     ///< ... and nu_rcp below
+  double nu_rcp2_min = 0.0008;   ///< large reconfiguration when nu_rcp below
+  double nu_tcp_max = 0.010;     ///< small reconfiguration ends above
+  int warmup_steps = 40;         ///< no detection during the first steps
+  int refractory_steps = 40;     ///< no detection this long after a reconfiguration
+  int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
+  int large_steps = 50;          ///< duration of the move back to the start [steps]
+  void Validate() const;
+};
+
+/// Palm reorientation (paper IV.F).
+struct PalmParams {
+  bool enabled = true;
+  double d_m = 0.10;        ///< attractive sources within d_m of the TCP [m]
+  double gain = 1.5;        ///< angular velocity per radian [1/s]
+  double max_torque = 0.0;  ///< [N m], <= 0 backend default
+  void Validate() const;
+};
+
+/// Finger motion coupling (paper IV.G).
+struct CouplingParams {
+  bool enabled = true;
+  double omega_max = 0.6;   ///< [rad/s]
+  double gamma_max = 0.8;   ///< error normalisation [rad]
+  double F0 = 0.6;          ///< force limit scale [N m]
+  double exponent = 1.0;    ///< F(x) = x^exponent, strictly increasing on [0,1]
+  /// k_j per finger (thumb, index, middle, ring, little), each in [0, 1].
+  std::array<double, 5> k{{0.3, 0.4, 0.4, 1.0, 1.0}};
+  void Validate() const;
+};
+
+/// Initialisation (paper IV.A): trajectory control to a start configuration.
+struct InitParams {
+  /// TCP placed this far from the estimated box surface, on the side the hand
+  /// comes from [m].
+  double standoff = 0.06;
+  int move_steps = 50;     ///< interpolated position commands [control periods]
+  int settle_steps = 10;   ///< then held at the target
+  int ik_iterations = 300;
+  void Validate() const;
+};
+
+/// When a run ends (paper V: 2500 steps of T = 0.04 s).
+struct TerminationParams {
+  int max_steps = 2500;
+  int contact_target = 0;        ///< raw contacts; 0 = off
+  /// Fraction of P_a consumed (exploration-space coverage, known without
+  /// ground truth); 0 = off.
+  double coverage_target = 0.0;
+  bool stop_when_exhausted = true;  ///< end when P_a is empty
+  void Validate() const;
+};
+
+/// Every parameter of one exploration; one constant set for all objects.
+struct ExplorationParams {
+  double control_period = 0.04;  ///< T [s], used when the backend clock does not move
+  FieldParams field;
+  VelocityParams velocity;
+  ContactParams contact;
+  DeadlockParams deadlock;
+  PalmParams palm;
+  CouplingParams coupling;
+  InitParams init;
+  TerminationParams termination;
+  void Validate() const;  ///< validates every member; throws naming "field.d_min" etc.
+};
+
+}  // namespace tactex::exploration

@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "tactex/exploration/field.hpp"
+#include "tactex/exploration/params.hpp"
+#include "tactex/exploration/types.hpp"
+
+namespace tactex::exploration {
+
+/// P_r clustered incrementally in Euclidean space (paper IV.B, "for
+/// computational reasons"): a voxel hash of cells of edge `cell`, each holding
+/// the centroid of its raw contacts and their count as weight. The cluster
+/// count is bounded by the explored surface area / cell^2, not by contacts.
+class RepulsiveClusters {
+ public:
+  explicit RepulsiveClusters(double cell);
+  void Add(const Eigen::Vector3d& p_W);
+  void Clear();
+  const PointSet& centroids() const { return set_; }
+  std::size_t num_clusters() const { return set_.size(); }
+  std::size_t num_raw() const { return raw_; }
+  /// Centroids within radius of p, nearest first, at most max_count.
+  std::vector<Eigen::Vector3d> Within(const Eigen::Vector3d& p_W, double radius, int max_count) const;
+
+ private:
+  std::int64_t Key(int i, int j, int k) const;
+  double cell_;
+  std::unordered_map<std::int64_t, std::uint32_t> index_;
+  std::vector<Eigen::Vector3d> sum_;
+  PointSet set_;
+  std::size_t raw_ = 0;
+};
+
+/// The exploration space (paper IV.A): the oriented estimated box and the
+/// uniform grid of attractive sources over it.
+struct ExplorationSpace {
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< box frame
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+  bool Contains(const Eigen::Vector3d& p_W, double margin) const;
+};
+
+/// The attractive grid over the box: per axis round(e / spacing) + 1 points
+/// spanning it (one at the centre for an extent below spacing / 2).
+std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing);
+
+/// State of the dynamic potential field (paper IV.B): P_a and clustered P_r.
+class SourceField {
+ public:
+  SourceField(const FieldParams& params, const ObjectEstimate& est);
+
+  const ExplorationSpace& space() const { return space_; }
+  const PointSet& attractive() const { return attractive_; }
+  const RepulsiveClusters& repulsive() const { return repulsive_; }
+  int attractive_initial() const { return attractive_initial_; }
+
+  /// Adds a repulsive source when p lies inside the exploration space.
+  bool AddContact(const Eigen::Vector3d& p_W);
+  /// Deletes every attractive source closer than d_min to p; returns how many.
+  int DeleteAttractiveNear(const Eigen::Vector3d& p_W);
+
+  /// Groups for eq. (1) in exploration: P_a with c_a, P_r with c_r.
+  std::vector<SourceGroup> ExplorationGroups() const;
+  /// Groups for reconfiguration (IV.E): P_r' = P_r u P_a, all repulsive.
+  std::vector<SourceGroup> ReconfigurationGroups() const;
+  /// Mean of the remaining attractive sources (the box centre if none).
+  Eigen::Vector3d AttractiveMean() const;
+  /// Centre of mass of the attractive sources within d of p; false if none.
+  bool AttractiveMeanWithin(const Eigen::Vector3d& p_W, double d, Eigen::Vector3d* out) const;
+  std::vector<Eigen::Vector3d> AttractivePoints() const;
+
+ private:
+  FieldParams params_;
+  ExplorationSpace space_;
+  PointSet attractive_;
+  RepulsiveClusters repulsive_;
+  int attractive_initial_ = 0;
+};
+
+}  // namespace tactex::exploration

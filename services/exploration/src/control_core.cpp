@@ -1,0 +1,113 @@
+#include "tactex/exploration/control_core.hpp"
+
+#include "tactex/exploration/velocity_decomposition.hpp"
+
+namespace tactex::exploration {
+
+ControlCore::ControlCore(const ExplorationParams& params, const ObjectEstimate& estimate)
+    : params_(params), field_(params.field, estimate) {
+  params_.Validate();
+}
+
+Eigen::Vector3d ControlCore::Gradient(const Eigen::Vector3d& p,
+                                      const std::vector<SourceGroup>& groups) const {
+  const double eps = params_.field.softening;
+  if (params_.velocity.analytic_gradient) return AnalyticGradient(p, groups, eps);
+  return WindowGradient(p, groups, eps, params_.velocity.window_n,
+                        params_.velocity.window_spacing);
+}
+
+void ControlCore::Update(const ControlInput& in, ControlOutput* out) {
+  out->new_contacts.clear();
+  out->deleted_attractive = 0;
+  AddContacts(in, out);
+  // IV.B: an attractive source is explored once a fingertip is within d_min
+  for (const FingerInput& f : in.fingers) out->deleted_attractive += field_.DeleteAttractiveNear(f.p_W);
+  const std::vector<SourceGroup> groups =
+      in.reconfiguring ? field_.ReconfigurationGroups() : field_.ExplorationGroups();
+  FingerVelocities(in, groups, out);
+  TcpAndPalm(in, groups, out);
+  cloud_.insert(cloud_.end(), out->new_contacts.begin(), out->new_contacts.end());
+}
+
+void ControlCore::AddContacts(const ControlInput& in, ControlOutput* out) {
+  // IV.B: a repulsive source at every pad contact inside the exploration space
+  for (const PadContact& c : in.contacts) {
+    if (!field_.AddContact(c.p_W)) continue;
+    ContactPoint cp;
+    cp.p_W = c.p_W;
+    cp.pad = c.pad;
+    cp.step = in.step;
+    out->new_contacts.push_back(cp);
+  }
+}
+
+void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<SourceGroup>& groups,
+                                   ControlOutput* out) const {
+  const std::size_t n = in.fingers.size();
+  out->v_rcp_W.assign(n, Eigen::Vector3d::Zero());
+  out->finger_states.assign(n, FingerState::kNonContact);
+  out->normals.assign(n, NormalEstimate{});
+  const VelocityParams& vp = params_.velocity;
+  for (std::size_t i = 0; i < n; ++i) {
+    const FingerInput& f = in.fingers[i];
+    // eq. (2) on the gradient of the N^3 window around the RCP
+    Eigen::Vector3d v = VelocityFromGradient(Gradient(f.p_W, groups), vp.k_v, vp.v_max_rcp);
+    const PadContact* contact = nullptr;
+    for (const PadContact& c : in.contacts)
+      if (c.pad == f.pad && !c.is_palm) contact = &c;
+    if (contact != nullptr) {
+      out->finger_states[i] = FingerState::kContact;
+      // IV.D: the normal from the hull of P_r^s, oriented toward the finger
+      Eigen::Vector3d hint = f.p_W - contact->p_W;
+      if (hint.norm() < 1e-4) hint = contact->p_W - field_.space().X_WB.translation();
+      const auto near = field_.repulsive().Within(contact->p_W, params_.contact.normal_radius,
+                                                  params_.contact.max_hull_points);
+      const NormalEstimate est = EstimateContactNormal(contact->p_W, near, hint);
+      out->normals[i] = est;
+      // contact state: v projected onto the tangent plane; else the primary v
+      if (est.valid && !in.reconfiguring) v = ProjectOntoTangentPlane(v, est.n_W);
+      if (est.valid)
+        for (ContactPoint& cp : out->new_contacts)
+          if (cp.pad == f.pad) {
+            cp.has_normal = true;
+            cp.n_W = est.n_W;
+          }
+    }
+    out->v_rcp_W[i] = v;
+  }
+}
+
+void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGroup>& groups,
+                             ControlOutput* out) const {
+  const VelocityParams& vp = params_.velocity;
+  if (!in.reconfiguring) {
+    // IV.C: v_tcp = [V_cs | V_cs_perp] k_c
+    std::vector<DecomposedVelocity> parts;
+    std::vector<double> weights;
+    for (std::size_t i = 0; i < in.fingers.size(); ++i) {
+      parts.push_back(Decompose(out->v_rcp_W[i], in.fingers[i].plane_normal_W));
+      weights.push_back(vp.finger_weights[static_cast<std::size_t>(in.fingers[i].finger) % 5]);
+    }
+    out->v_tcp_W = VelocityFromGradient(
+        -TcpVelocity(parts, weights, vp.k_cs, vp.k_cs_perp), 1.0, vp.v_max_tcp);
+  } else {
+    // IV.E: TCP in P_r' plus one attractive source at the mean of P_a
+    PointSet goal;
+    goal.Push(field_.AttractiveMean(), 1.0);
+    std::vector<SourceGroup> g = groups;
+    g.push_back({&goal, AttractiveCoefficient(params_.field.C_a, 1.0)});
+    out->v_tcp_W = VelocityFromGradient(Gradient(in.p_tcp_W, g), vp.k_v, vp.v_max_tcp);
+  }
+  // IV.F: palm normal toward the centre of mass of P_a within d_m of the TCP
+  out->has_palm_target = false;
+  if (!params_.palm.enabled || field_.attractive().size() == 0) return;
+  Eigen::Vector3d com;
+  if (!field_.AttractiveMeanWithin(in.p_tcp_W, params_.palm.d_m, &com)) com = field_.AttractiveMean();
+  const Eigen::Vector3d n = com - in.p_tcp_W;
+  if (n.norm() < 1e-6) return;
+  out->has_palm_target = true;
+  out->palm_target_W = n.normalized();
+}
+
+}  // namespace tactex::exploration

@@ -1,0 +1,43 @@
+#pragma once
+// Private: the Explorer's translation between HAL readings/commands and the
+// backend-free ControlCore (which RCP is which finger, joint coupling map,
+// measured speeds, command assembly).
+
+#include <vector>
+
+#include "tactex/exploration/explorer.hpp"
+
+namespace tactex::exploration {
+
+struct Speeds {
+  double tcp = 0.0;       ///< measured TCP speed [m/s]
+  double rcp_mean = 0.0;  ///< mean measured finger RCP speed [m/s]
+};
+
+struct Explorer::Io {
+  Io(const hal::HandDescription& hand, const ExplorationParams& params);
+
+  void BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd& q,
+                  const std::vector<hal::PadReading>& pads, int step, ControlInput* in,
+                  std::vector<Eigen::Vector3d>* rcp_p);
+  /// Speeds from the RCP positions of this and the previous call.
+  Speeds MeasureSpeeds(const std::vector<Eigen::Vector3d>& rcp_p, double dt);
+
+  hal::CartesianCommand Cartesian(const ControlOutput& out) const;
+  hal::JointCommand CouplingCommand(const Eigen::VectorXd& q) const;
+  hal::JointCommand ReleaseCommand() const;
+  hal::JointCommand StopCommand() const;
+  hal::JointCommand JointVelocityCommand(const hal::Kinematics& kin, const Eigen::VectorXd& q,
+                                         const ControlOutput& out) const;
+
+  const hal::HandDescription& hand;
+  const ExplorationParams& params;
+  std::vector<int> finger_rcps;  ///< RCP index per input finger (thumb..little order)
+  Eigen::VectorXd coupling_k;    ///< k_j per finger dof (hand.finger_dofs() order)
+  std::vector<Eigen::Vector3d> prev_p;  ///< last RCP positions (fingers, then TCP)
+  hal::KinematicsState ks;             ///< of the last reading
+  Eigen::VectorXd q_from;               ///< where a large reconfiguration started
+  bool needs_release = false;
+};
+
+}  // namespace tactex::exploration

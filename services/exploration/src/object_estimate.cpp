@@ -1,0 +1,39 @@
+#include "tactex/exploration/object_estimate.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace tactex::exploration {
+
+void EstimateNoise::Validate() const {
+  if (!(position >= 0.0) || !(orientation >= 0.0) || !(size >= 0.0) || size >= 0.5)
+    throw std::invalid_argument(
+        "EstimateNoise: position, orientation must be >= 0 and size in [0, 0.5)");
+}
+
+ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateNoise& noise) {
+  object.Validate();
+  noise.Validate();
+  if (object.kind == hal::ObjectSpec::Kind::kMesh)
+    throw std::invalid_argument("EstimateFromObject: mesh extents are unknown; give the estimate");
+  ObjectEstimate e;
+  e.center_W = object.X_WO.translation();
+  e.orientation_W = Eigen::Quaterniond(object.X_WO.rotation()).normalized();
+  e.extents = 2.0 * object.LocalHalfExtents();
+  std::mt19937 rng(noise.seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  // a camera's error: offset, small rotation about a random axis, scale
+  if (noise.position > 0.0)
+    e.center_W += noise.position * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  if (noise.orientation > 0.0) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    e.orientation_W = (Eigen::AngleAxisd(noise.orientation * g(rng), axis) * e.orientation_W).normalized();
+  }
+  if (noise.size > 0.0)
+    for (int i = 0; i < 3; ++i) e.extents[i] *= std::max(0.5, 1.0 + noise.size * g(rng));
+  e.Validate();
+  return e;
+}
+
+}  // namespace tactex::exploration

@@ -1,0 +1,177 @@
+#include "tactex/exploration/source_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace tactex::exploration {
+
+// ---------------------------------------------------------------- clusters
+
+RepulsiveClusters::RepulsiveClusters(double cell) : cell_(cell) {}
+
+std::int64_t RepulsiveClusters::Key(int i, int j, int k) const {
+  // 21 bits per axis: +-1e6 cells, far beyond any hand workspace
+  const auto u = [](int v) { return static_cast<std::int64_t>(v + (1 << 20)) & 0x1FFFFF; };
+  return (u(i) << 42) | (u(j) << 21) | u(k);
+}
+
+void RepulsiveClusters::Add(const Eigen::Vector3d& p) {
+  const int i = static_cast<int>(std::floor(p.x() / cell_));
+  const int j = static_cast<int>(std::floor(p.y() / cell_));
+  const int k = static_cast<int>(std::floor(p.z() / cell_));
+  auto [it, inserted] = index_.try_emplace(Key(i, j, k), static_cast<std::uint32_t>(sum_.size()));
+  if (inserted) {
+    sum_.push_back(p);
+    set_.Push(p, 1.0);
+  } else {
+    const std::uint32_t c = it->second;
+    sum_[c] += p;
+    const double count = set_.w[c] + 1.0;
+    set_.Set(c, sum_[c] / count, count);
+  }
+  ++raw_;
+}
+
+void RepulsiveClusters::Clear() {
+  index_.clear();
+  sum_.clear();
+  set_.Clear();
+  raw_ = 0;
+}
+
+std::vector<Eigen::Vector3d> RepulsiveClusters::Within(const Eigen::Vector3d& p, double radius,
+                                                       int max_count) const {
+  std::vector<std::pair<double, Eigen::Vector3d>> found;
+  const int r = static_cast<int>(std::ceil(radius / cell_));
+  const int ci = static_cast<int>(std::floor(p.x() / cell_));
+  const int cj = static_cast<int>(std::floor(p.y() / cell_));
+  const int ck = static_cast<int>(std::floor(p.z() / cell_));
+  const double r2 = radius * radius;
+  for (int i = ci - r; i <= ci + r; ++i)
+    for (int j = cj - r; j <= cj + r; ++j)
+      for (int k = ck - r; k <= ck + r; ++k) {
+        const auto it = index_.find(Key(i, j, k));
+        if (it == index_.end()) continue;
+        const Eigen::Vector3d c = set_.At(it->second);
+        const double d2 = (c - p).squaredNorm();
+        if (d2 < r2) found.emplace_back(d2, c);
+      }
+  const auto by_distance = [](const auto& a, const auto& b) { return a.first < b.first; };
+  if (static_cast<int>(found.size()) > max_count) {
+    std::nth_element(found.begin(), found.begin() + max_count, found.end(), by_distance);
+    found.resize(max_count);
+  }
+  std::sort(found.begin(), found.end(), by_distance);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(found.size());
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
+}
+
+// ---------------------------------------------------------------- space
+
+bool ExplorationSpace::Contains(const Eigen::Vector3d& p_W, double margin) const {
+  const Eigen::Vector3d p_B = X_WB.inverse() * p_W;
+  return (p_B.cwiseAbs().array() <= (half_extents.array() + margin)).all();
+}
+
+std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing) {
+  // per axis round(e / spacing) + 1 points spanning the box (paper IV.A)
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
+  X_WB.translation() = est.center_W;
+  std::vector<Eigen::Vector3d> grid;
+  grid.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+  const auto coord = [&](int a, int i) {
+    return n[a] == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * i / (n[a] - 1);
+  };
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k)
+        grid.push_back(X_WB * Eigen::Vector3d(coord(0, i), coord(1, j), coord(2, k)));
+  return grid;
+}
+
+// ---------------------------------------------------------------- field
+
+SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est)
+    : params_(params), repulsive_(params.cluster_cell) {
+  params_.Validate();
+  est.Validate();
+  space_.X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
+  space_.X_WB.translation() = est.center_W;
+  space_.half_extents = 0.5 * est.extents;
+  for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing))
+    attractive_.Push(p, 1.0);
+  attractive_initial_ = static_cast<int>(attractive_.size());
+}
+
+bool SourceField::AddContact(const Eigen::Vector3d& p_W) {
+  if (!p_W.allFinite() || !space_.Contains(p_W, params_.exploration_margin)) return false;
+  repulsive_.Add(p_W);
+  return true;
+}
+
+int SourceField::DeleteAttractiveNear(const Eigen::Vector3d& p_W) {
+  const double d2 = params_.d_min * params_.d_min;
+  int deleted = 0;
+  for (std::size_t i = 0; i < attractive_.size();) {
+    if ((attractive_.At(i) - p_W).squaredNorm() < d2) {
+      attractive_.SwapRemove(i);
+      ++deleted;
+    } else {
+      ++i;
+    }
+  }
+  return deleted;
+}
+
+std::vector<SourceGroup> SourceField::ExplorationGroups() const {
+  // energy preservation (IV.B): c_a = C_a/|P_a|, c_r = C_r/|P_r|, C_r = k_P C_a
+  const double n_a = static_cast<double>(attractive_.size());
+  const double n_r = static_cast<double>(repulsive_.num_raw());
+  return {{&attractive_, AttractiveCoefficient(params_.C_a, n_a)},
+          {&repulsive_.centroids(), RepulsiveCoefficient(params_.C_a, params_.k_P, n_r)}};
+}
+
+std::vector<SourceGroup> SourceField::ReconfigurationGroups() const {
+  // IV.E: P_r' = P_r u P_a, every source repulsive, energy C_r over |P_r'|
+  const double n = static_cast<double>(attractive_.size() + repulsive_.num_raw());
+  const double c = RepulsiveCoefficient(params_.C_a, params_.k_P, n);
+  return {{&attractive_, c}, {&repulsive_.centroids(), c}};
+}
+
+Eigen::Vector3d SourceField::AttractiveMean() const {
+  if (attractive_.size() == 0) return space_.X_WB.translation();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < attractive_.size(); ++i) s += attractive_.At(i);
+  return s / static_cast<double>(attractive_.size());
+}
+
+bool SourceField::AttractiveMeanWithin(const Eigen::Vector3d& p_W, double d,
+                                       Eigen::Vector3d* out) const {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < attractive_.size(); ++i) {
+    const Eigen::Vector3d a = attractive_.At(i);
+    if ((a - p_W).norm() < d) {
+      s += a;
+      ++n;
+    }
+  }
+  if (n == 0) return false;
+  *out = s / n;
+  return true;
+}
+
+std::vector<Eigen::Vector3d> SourceField::AttractivePoints() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(attractive_.size());
+  for (std::size_t i = 0; i < attractive_.size(); ++i) out.push_back(attractive_.At(i));
+  return out;
+}
+
+}  // namespace tactex::exploration

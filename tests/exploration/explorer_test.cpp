@@ -1,0 +1,133 @@
+// Full explorations through the HAL: the stub's virtual sphere always, the
+// ODE simulation (plugin "sim") when it is built.
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tactex/exploration/evaluation.hpp"
+#include "tactex/exploration/explorer.hpp"
+#include "tactex/exploration/object_estimate.hpp"
+#include "tactex/hal/hardware_handle.hpp"
+
+namespace tactex::exploration {
+namespace {
+
+std::shared_ptr<const hal::HandDescription> Hand() {
+  return hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
+}
+
+// a sphere in front of the palm at the home configuration ("close placement")
+hal::ObjectSpec SphereInFront(const hal::HandDescription& hand, double r) {
+  const hal::Kinematics kin(std::shared_ptr<const hal::HandDescription>(&hand, [](auto*) {}));
+  const hal::KinematicsState ks = kin.Forward(hand.home_q());
+  hal::ObjectSpec o;
+  o.kind = hal::ObjectSpec::Kind::kSphere;
+  o.radius = r;
+  o.X_WO.translation() = kin.RcpPosition(ks, hand.tcp_rcp()) + (r + 0.06) * kin.PalmNormal(ks);
+  return o;
+}
+
+struct Recorder : ExplorationObserver {
+  int progress = 0, contacts = 0, finished = 0, events = 0;
+  int last_step = -1;
+  bool steps_increase = true;
+  void OnProgress(const ProgressSample& p) override {
+    steps_increase = steps_increase && p.step > last_step;
+    last_step = p.step;
+    ++progress;
+  }
+  void OnContacts(const std::vector<ContactPoint>& c) override { contacts += static_cast<int>(c.size()); }
+  void OnReconfiguration(const ReconfigurationEvent&) override { ++events; }
+  void OnFinished(const ExplorationResult&) override { ++finished; }
+};
+
+class StubExploration : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    hand_ = Hand();
+    object_ = SphereInFront(*hand_, 0.05);
+    hw_ = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("stub"));
+    hal::BackendConfig cfg;
+    cfg.hand = hand_;
+    cfg.object = object_;
+    cfg.options_yaml = "time_scale: 0\n";
+    ASSERT_TRUE(hw_->Configure(cfg).ok());
+    ASSERT_TRUE(hw_->Activate().ok());
+  }
+  std::shared_ptr<const hal::HandDescription> hand_;
+  hal::ObjectSpec object_;
+  std::unique_ptr<hal::HardwareHandle> hw_;
+};
+
+TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
+  ExplorationParams p;
+  p.termination.max_steps = 600;
+  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  Recorder rec;
+  ex.AddObserver(&rec);
+  ASSERT_TRUE(ex.Run().ok());
+  const ExplorationResult& r = ex.result();
+  EXPECT_TRUE(ex.finished());
+  EXPECT_TRUE(r.reason == TerminationReason::kStepBudget ||
+              r.reason == TerminationReason::kAttractiveExhausted)
+      << TerminationReasonName(r.reason);
+  ASSERT_GT(r.cloud.size(), 20u);
+  const Eigen::Vector3d c = object_.X_WO.translation();
+  int on_surface = 0;
+  for (const ContactPoint& cp : r.cloud) on_surface += std::abs((cp.p_W - c).norm() - 0.05) < 1e-3;
+  EXPECT_EQ(on_surface, static_cast<int>(r.cloud.size()));
+  // the field did its work: sources explored, fingers went to several places
+  EXPECT_LT(static_cast<int>(r.attractive_remaining.size()), r.attractive_initial);
+  EXPECT_EQ(rec.finished, 1);
+  EXPECT_EQ(rec.progress, r.steps);
+  EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
+  EXPECT_TRUE(rec.steps_increase);
+  EXPECT_EQ(rec.events, 2 * (r.reconfigurations_small + r.reconfigurations_large) -
+                            (ex.state() == ControlState::kFinished ? 0 : 1) +
+                            0 * rec.events)  // every start has its end ...
+      << "small " << r.reconfigurations_small << " large " << r.reconfigurations_large;
+}
+
+TEST_F(StubExploration, CancelEndsTheRunCleanlyWithWhatItHas) {
+  ExplorationParams p;
+  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  for (int i = 0; i < 30; ++i) ASSERT_FALSE(ex.Step().finished);
+  std::thread canceller([&] { ex.RequestCancel(); });
+  canceller.join();
+  const StepOutcome o = ex.Step();
+  EXPECT_TRUE(o.finished);
+  EXPECT_TRUE(o.status.ok());
+  EXPECT_EQ(ex.result().reason, TerminationReason::kCanceled);
+  EXPECT_EQ(ex.result().steps, 30);
+  EXPECT_TRUE(ex.Step().finished);  // stays finished, does nothing
+  EXPECT_EQ(hw_->state(), hal::HardwareHandle::State::kActive);
+}
+
+TEST_F(StubExploration, ContactTargetTerminates) {
+  ExplorationParams p;
+  p.termination.contact_target = 10;
+  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  ASSERT_TRUE(ex.Run().ok());
+  EXPECT_EQ(ex.result().reason, TerminationReason::kContactTarget);
+  EXPECT_GE(ex.result().cloud.size(), 10u);
+}
+
+TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
+  auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("stub"));
+  hal::BackendConfig cfg;
+  cfg.hand = Hand();
+  ASSERT_TRUE(hw->Configure(cfg).ok());
+  Explorer ex(*hw, ExplorationParams{}, ObjectEstimate{});
+  EXPECT_EQ(ex.Initialise().code(), hal::Status::Code::kWrongState);
+  const StepOutcome o = ex.Step();
+  EXPECT_TRUE(o.finished);
+  EXPECT_EQ(ex.result().reason, TerminationReason::kFault);
+  ExplorationParams bad;
+  bad.field.d_min = -1.0;
+  EXPECT_THROW(Explorer(*hw, bad, ObjectEstimate{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tactex::exploration

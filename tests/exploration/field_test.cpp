@@ -1,0 +1,139 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tactex/exploration/field.hpp"
+#include "tactex/exploration/source_model.hpp"
+
+namespace tactex::exploration {
+namespace {
+
+std::vector<SourceGroup> Lone(const PointSet& s, double coeff) { return {{&s, coeff}}; }
+
+TEST(Field, VelocityPointsTowardLoneAttractiveSource) {
+  PointSet a;
+  a.Push(Eigen::Vector3d(0.1, 0.05, -0.02));
+  const Eigen::Vector3d p(0.0, 0.0, 0.0);
+  const auto g = Lone(a, AttractiveCoefficient(1.0, 1.0));
+  const Eigen::Vector3d toward = a.At(0).normalized();
+  for (const Eigen::Vector3d& grad :
+       {AnalyticGradient(p, g, 0.005), WindowGradient(p, g, 0.005, 3, 0.004),
+        WindowGradient(p, g, 0.005, 5, 0.002)}) {
+    const Eigen::Vector3d v = VelocityFromGradient(grad, 1.0, 10.0);
+    EXPECT_GT(v.normalized().dot(toward), 0.999);
+  }
+}
+
+TEST(Field, VelocityPointsAwayFromLoneRepulsiveSource) {
+  PointSet r;
+  r.Push(Eigen::Vector3d(0.0, 0.02, 0.01));
+  const Eigen::Vector3d p(0.01, -0.01, 0.0);
+  const auto g = Lone(r, RepulsiveCoefficient(1.0, 0.5, 1.0));
+  const Eigen::Vector3d away = (p - r.At(0)).normalized();
+  EXPECT_GT(VelocityFromGradient(AnalyticGradient(p, g, 0.005), 1.0, 10.0).normalized().dot(away), 0.999);
+  EXPECT_GT(VelocityFromGradient(WindowGradient(p, g, 0.005, 3, 0.004), 1.0, 10.0).normalized().dot(away), 0.99);
+}
+
+TEST(Field, WindowGradientMatchesAnalyticAwayFromSources) {
+  PointSet a, r;
+  a.Push(Eigen::Vector3d(0.1, 0.0, 0.0));
+  a.Push(Eigen::Vector3d(0.0, 0.1, 0.05));
+  r.Push(Eigen::Vector3d(-0.05, 0.0, 0.02), 3.0);
+  const std::vector<SourceGroup> g{{&a, -0.5}, {&r, 0.2}};
+  const Eigen::Vector3d p(0.01, 0.02, 0.0);
+  const Eigen::Vector3d ga = AnalyticGradient(p, g, 0.005), gw = WindowGradient(p, g, 0.005, 3, 0.002);
+  EXPECT_LT((ga - gw).norm(), 0.01 * ga.norm());
+}
+
+TEST(Field, SpeedIsLimited) {
+  const Eigen::Vector3d v = VelocityFromGradient(Eigen::Vector3d(100, 0, 0), 1.0, 0.05);
+  EXPECT_NEAR(v.norm(), 0.05, 1e-12);
+  EXPECT_LT(v.x(), 0.0);
+}
+
+ObjectEstimate Box(double x, double y, double z) {
+  ObjectEstimate e;
+  e.extents = Eigen::Vector3d(x, y, z);
+  return e;
+}
+
+TEST(SourceField, GridCountsReproduceThePaper) {
+  // paper Fig. 5: sphere r5 -> 64, r3.2 -> 27, cylinder r3 l9 -> 36, l16 -> 45, r4 l4 -> 27
+  const FieldParams p;
+  EXPECT_EQ(SourceField(p, Box(0.10, 0.10, 0.10)).attractive_initial(), 64);
+  EXPECT_EQ(SourceField(p, Box(0.064, 0.064, 0.064)).attractive_initial(), 27);
+  EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.09)).attractive_initial(), 36);
+  EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.16)).attractive_initial(), 45);
+  EXPECT_EQ(SourceField(p, Box(0.08, 0.08, 0.08)).attractive_initial(), 27);
+}
+
+TEST(SourceField, GridSpansTheOrientedBox) {
+  ObjectEstimate e = Box(0.1, 0.1, 0.1);
+  e.center_W = Eigen::Vector3d(0.3, -0.1, 0.2);
+  e.orientation_W = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  const SourceField f(FieldParams{}, e);
+  for (const auto& p : f.AttractivePoints()) EXPECT_TRUE(f.space().Contains(p, 1e-6));
+  EXPECT_LT((f.AttractiveMean() - e.center_W).norm(), 1e-6);
+}
+
+TEST(SourceField, EnergyIsPreservedAsSourcesChange) {
+  FieldParams p;
+  SourceField f(p, Box(0.1, 0.1, 0.1));
+  const auto energy = [&](double* attractive, double* repulsive) {
+    const auto g = f.ExplorationGroups();
+    *attractive = g[0].coeff * g[0].points->TotalWeight();
+    *repulsive = g[1].coeff * g[1].points->TotalWeight();
+  };
+  double ea, er;
+  energy(&ea, &er);
+  EXPECT_NEAR(ea, -p.C_a, 1e-6);
+  EXPECT_EQ(er, 0.0);  // P_r empty
+  for (int i = 0; i < 500; ++i) f.AddContact(Eigen::Vector3d(0.04 * std::cos(i * 0.1), 0.04 * std::sin(i * 0.1), std::fmod(0.001 * i, 0.05)));
+  EXPECT_GT(f.DeleteAttractiveNear(Eigen::Vector3d(0.05, 0.05, 0.05)), 0);
+  energy(&ea, &er);
+  EXPECT_NEAR(ea, -p.C_a, 1e-5);
+  EXPECT_NEAR(er, p.k_P * p.C_a, 1e-4);  // C_r = k_P C_a, whatever the clustering
+  // reconfiguration: P_r' = P_r u P_a carries C_r in total, all repulsive
+  const auto g = f.ReconfigurationGroups();
+  EXPECT_GT(g[0].coeff, 0.0);
+  EXPECT_NEAR(g[0].coeff * g[0].points->TotalWeight() + g[1].coeff * g[1].points->TotalWeight(),
+              p.k_P * p.C_a, 1e-4);
+}
+
+TEST(SourceField, DeletesAttractiveSourcesWithinDmin) {
+  FieldParams p;
+  SourceField f(p, Box(0.1, 0.1, 0.1));
+  const Eigen::Vector3d corner(0.05, 0.05, 0.05);
+  EXPECT_EQ(f.DeleteAttractiveNear(corner + Eigen::Vector3d(p.d_min * 1.01, 0, 0)), 0);
+  EXPECT_EQ(f.attractive().size(), 64u);
+  EXPECT_EQ(f.DeleteAttractiveNear(corner + Eigen::Vector3d(p.d_min * 0.99, 0, 0)), 1);
+  EXPECT_EQ(f.attractive().size(), 63u);
+  for (const auto& a : f.AttractivePoints()) EXPECT_GT((a - corner).norm(), p.d_min);
+}
+
+TEST(SourceField, ContactsOutsideTheExplorationSpaceAreIgnored) {
+  FieldParams p;
+  SourceField f(p, Box(0.1, 0.1, 0.1));
+  EXPECT_TRUE(f.AddContact(Eigen::Vector3d(0.05 + 0.5 * p.exploration_margin, 0, 0)));
+  EXPECT_FALSE(f.AddContact(Eigen::Vector3d(0.05 + 2.0 * p.exploration_margin, 0, 0)));
+  EXPECT_EQ(f.repulsive().num_raw(), 1u);
+}
+
+TEST(RepulsiveClusters, CountBoundedByAreaAndWeightsSumToContacts) {
+  RepulsiveClusters c(0.01);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 20000; ++i) c.Add(0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
+  EXPECT_EQ(c.num_raw(), 20000u);
+  EXPECT_NEAR(c.centroids().TotalWeight(), 20000.0, 1e-3);
+  // sphere area / cell^2 ~ 314; shell crossing cells add a factor < 3
+  EXPECT_LT(c.num_clusters(), 1000u);
+  const auto near = c.Within(Eigen::Vector3d(0.05, 0, 0), 0.02, 10);
+  ASSERT_EQ(near.size(), 10u);
+  for (std::size_t i = 1; i < near.size(); ++i)
+    EXPECT_LE((near[i - 1] - Eigen::Vector3d(0.05, 0, 0)).norm(), (near[i] - Eigen::Vector3d(0.05, 0, 0)).norm());
+}
+
+}  // namespace
+}  // namespace tactex::exploration

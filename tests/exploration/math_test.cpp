@@ -1,0 +1,213 @@
+// Normal estimation, tangent projection, velocity decomposition, coupling,
+// deadlock detection and parameter validation: the pure parts of IV.C-IV.G.
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "tactex/exploration/coupling.hpp"
+#include "tactex/exploration/deadlock_detector.hpp"
+#include "tactex/exploration/normal_estimator.hpp"
+#include "tactex/exploration/params.hpp"
+#include "tactex/exploration/velocity_decomposition.hpp"
+
+namespace tactex::exploration {
+namespace {
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+TEST(NormalEstimator, PointsOnAPlaneGiveThePlaneNormal) {
+  const Eigen::Vector3d n(0.2, -0.3, 0.9);
+  const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.normalized().cross(t1);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  const Eigen::Vector3d pc(0.1, 0.0, 0.05);
+  std::vector<Eigen::Vector3d> nb;
+  for (int i = 0; i < 20; ++i) nb.push_back(pc + u(rng) * t1 + u(rng) * t2);
+  const NormalEstimate e = EstimateContactNormal(pc, nb, n);
+  ASSERT_TRUE(e.valid);
+  EXPECT_LT(AngleDeg(e.n_W, n), 1.0);
+  // the orientation follows the hint (the finger's side)
+  EXPECT_LT(AngleDeg(EstimateContactNormal(pc, nb, -n).n_W, -n), 1.0);
+}
+
+TEST(NormalEstimator, NoisyPlaneWithinAFewDegrees) {
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.02, 0.02), z(-0.0002, 0.0002);
+  const Eigen::Vector3d pc(0.0, 0.0, 0.0002);  // slightly proud: on the upper hull
+  std::vector<Eigen::Vector3d> nb;
+  for (int i = 0; i < 24; ++i) nb.emplace_back(u(rng), u(rng), z(rng));
+  const NormalEstimate e = EstimateContactNormal(pc, nb, n);
+  ASSERT_TRUE(e.valid);
+  EXPECT_LT(AngleDeg(e.n_W, n), 5.0);
+}
+
+TEST(NormalEstimator, PointsOnASphereGiveTheRadialNormal) {
+  const double r = 0.05;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d pc = r * dir;
+    std::vector<Eigen::Vector3d> nb;
+    while (nb.size() < 20) {
+      const Eigen::Vector3d q = r * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      if ((q - pc).norm() < 0.025) nb.push_back(q);
+    }
+    // the finger is outside the sphere, a little beyond the contact
+    const NormalEstimate e = EstimateContactNormal(pc, nb, 1.01 * pc - pc);
+    ASSERT_TRUE(e.valid);
+    EXPECT_TRUE(e.on_hull);
+    EXPECT_LT(AngleDeg(e.n_W, dir), 5.0) << "trial " << trial;
+  }
+}
+
+TEST(NormalEstimator, TooFewSourcesOrInsideTheHullGiveNoNormal) {
+  const Eigen::Vector3d pc(0, 0, 0);
+  std::vector<Eigen::Vector3d> three{{0.01, 0, 0}, {0, 0.01, 0}, {0, 0, 0.01}};
+  EXPECT_FALSE(EstimateContactNormal(pc, three, Eigen::Vector3d::UnitZ()).valid);
+  // p_c at the centre of a cube of sources is not a hull vertex
+  std::vector<Eigen::Vector3d> cube;
+  for (int i = 0; i < 8; ++i)
+    cube.emplace_back(i & 1 ? 0.01 : -0.01, i & 2 ? 0.01 : -0.01, i & 4 ? 0.01 : -0.01);
+  const NormalEstimate e = EstimateContactNormal(pc, cube, Eigen::Vector3d::UnitZ());
+  EXPECT_FALSE(e.valid);
+  EXPECT_FALSE(e.on_hull);
+}
+
+TEST(NormalEstimator, ProjectionLiesInTheTangentPlane) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d v(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d t = ProjectOntoTangentPlane(v, n);
+    EXPECT_NEAR(t.dot(n), 0.0, 1e-12);
+    EXPECT_LT((v - t).cross(n).norm(), 1e-12);  // only the normal part removed
+  }
+}
+
+TEST(VelocityDecomposition, SplitsAgainstTheFingerPlane) {
+  const Eigen::Vector3d axis(0.0, 2.0, 0.0);  // unnormalised joint axis
+  const Eigen::Vector3d v(0.3, -0.4, 0.5);
+  const DecomposedVelocity d = Decompose(v, axis);
+  EXPECT_LT((d.v_cs + d.v_cs_perp - v).norm(), 1e-12);
+  EXPECT_NEAR(d.v_cs.y(), 0.0, 1e-12);
+  EXPECT_NEAR(d.v_cs_perp.x(), 0.0, 1e-12);
+  EXPECT_NEAR(d.v_cs_perp.y(), -0.4, 1e-12);
+}
+
+TEST(VelocityDecomposition, TcpFollowsTheHeavierFingers) {
+  // thumb/index/middle push +x, ring/little push -x
+  std::vector<DecomposedVelocity> parts(5);
+  for (int i = 0; i < 5; ++i) parts[i].v_cs = Eigen::Vector3d(i < 3 ? 0.01 : -0.01, 0, 0);
+  const VelocityParams p;
+  const std::vector<double> w(p.finger_weights.begin(), p.finger_weights.end());
+  EXPECT_GT(TcpVelocity(parts, w, 1.0, 1.0).x(), 0.0);
+  // k_c scales the two column blocks separately
+  std::vector<DecomposedVelocity> perp(5);
+  for (auto& q : perp) q.v_cs_perp = Eigen::Vector3d(0, 0, 0.01);
+  EXPECT_NEAR(TcpVelocity(perp, w, 1.0, 0.5).z(), 0.005, 1e-12);
+  EXPECT_NEAR(TcpVelocity(perp, w, 1.0, 0.0).norm(), 0.0, 1e-15);
+}
+
+TEST(Coupling, SignsAndLimits) {
+  CouplingParams p;
+  p.omega_max = 0.5;
+  p.gamma_max = 0.5;
+  p.F0 = 0.3;
+  Eigen::VectorXd gamma(4), k(4);
+  gamma << 0.0, 0.2, 0.4, 2.0;  // mean 0.65
+  k << 1.0, 1.0, 0.0, 1.0;
+  const CouplingOutput o = CouplingVelocities(gamma, k, p);
+  EXPECT_GT(o.omega[0], 0.0);  // below the mean: driven up
+  EXPECT_GT(o.omega[1], 0.0);
+  EXPECT_EQ(o.omega[2], 0.0);  // k_j = 0: uncoupled
+  EXPECT_LT(o.omega[3], 0.0);  // above the mean: driven down
+  // |e| = 1.35/0.5 > 1 saturates at omega_max and F0
+  EXPECT_NEAR(o.omega[3], -p.omega_max, 1e-12);
+  EXPECT_NEAR(o.max_effort[3], p.F0, 1e-12);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_LE(std::abs(o.omega[j]), p.omega_max + 1e-12);
+    EXPECT_GT(o.max_effort[j], 0.0);
+    EXPECT_LE(o.max_effort[j], p.F0 + 1e-12);
+  }
+  // larger error, larger speed (F strictly increasing)
+  EXPECT_GT(o.omega[0], o.omega[1]);
+  EXPECT_LT(CouplingShape(0.2, 2.0), CouplingShape(0.3, 2.0));
+  EXPECT_EQ(CouplingShape(0.0, 1.0), 0.0);
+  EXPECT_EQ(CouplingShape(1.0, 1.0), 1.0);
+  // equal angles: at rest
+  const CouplingOutput z = CouplingVelocities(Eigen::VectorXd::Constant(8, 0.3), Eigen::VectorXd::Ones(8), p);
+  EXPECT_LT(z.omega.cwiseAbs().maxCoeff(), 1e-12);
+}
+
+using T = DeadlockDetector::Transition;
+
+TEST(DeadlockDetector, FiresOnAStalledTraceNotOnAMovingOne) {
+  const DeadlockParams p;
+  DeadlockDetector moving(p, 0.04), stalled(p, 0.04);
+  int fired_moving = 0, first_stall = -1;
+  for (int k = 0; k < 400; ++k) {
+    if (moving.Update(0.02 + 0.01 * std::sin(0.1 * k), 0.03) != T::kNone) ++fired_moving;
+    // moves for 100 steps, then the hand clings: tiny speeds (above nu_rcp2_min)
+    const bool stall = k >= 100;
+    const T t = stalled.Update(stall ? 0.0005 : 0.02, stall ? 0.002 : 0.03);
+    if (t == T::kSmallStart && first_stall < 0) first_stall = k;
+  }
+  EXPECT_EQ(fired_moving, 0);
+  EXPECT_GT(first_stall, 100);
+  EXPECT_LT(first_stall, 200);
+}
+
+TEST(DeadlockDetector, SmallReconfigurationEndsAboveTheUpperTcpThreshold) {
+  DeadlockParams p;
+  p.warmup_steps = 0;
+  DeadlockDetector d(p, 0.04);
+  int k = 0;
+  while (d.Update(0.0, 0.002) != T::kSmallStart) ASSERT_LT(++k, 500);
+  EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kSmall);
+  int end = 0;
+  for (; end < p.max_small_steps; ++end)
+    if (d.Update(0.05, 0.02) == T::kSmallEnd) break;
+  EXPECT_LT(end, p.max_small_steps - 1);
+  EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kExploring);
+  EXPECT_GT(d.nu_tcp(), p.nu_tcp_max);
+}
+
+TEST(DeadlockDetector, VeryLowRcpSpeedTriggersTheLargeReconfiguration) {
+  DeadlockParams p;
+  p.warmup_steps = 0;
+  DeadlockDetector d(p, 0.04);
+  T t = T::kNone;
+  for (int k = 0; k < 500 && t == T::kNone; ++k) t = d.Update(0.0, 0.0);
+  EXPECT_EQ(t, T::kLargeStart);
+  int k = 0;
+  while (d.Update(0.0, 0.0) != T::kLargeEnd) ASSERT_LE(++k, p.large_steps);
+  EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kExploring);
+}
+
+TEST(Params, DefaultsAreValidAndErrorsNameTheField) {
+  EXPECT_NO_THROW(ExplorationParams{}.Validate());
+  ExplorationParams p;
+  p.field.k_P = 1.5;
+  try {
+    p.Validate();
+    FAIL() << "k_P = 1.5 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("field.k_P"), std::string::npos) << e.what();
+  }
+  ExplorationParams q;
+  q.velocity.window_n = 4;
+  EXPECT_THROW(q.Validate(), std::invalid_argument);
+  ExplorationParams r;
+  r.deadlock.nu_rcp2_min = r.deadlock.nu_rcp_min * 2;
+  EXPECT_THROW(r.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tactex::exploration
