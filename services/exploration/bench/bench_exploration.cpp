@@ -30,13 +30,23 @@ ControlCore MakeCore(const ExplorationParams& params, int contacts) {
   return core;
 }
 
+// contact of finger f at a step: sliding along its own great circle at
+// 2.4 mm per step (v_max_rcp T), or anywhere (worst case: no normal reuse)
+Eigen::Vector3d FingerContact(std::mt19937& rng, int f, int step, bool jump) {
+  if (jump) return OnSphere(rng);
+  const double a = step * 0.0024 / kRadius + f;
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 0.3 * f, 0.2 * f - 0.4).normalized();
+  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
+  return kRadius * (std::cos(a) * u + std::sin(a) * w);
+}
+
 // five fingertips touching the sphere, the TCP above it, all pads reporting
-ControlInput MakeStep(std::mt19937& rng, int step) {
+ControlInput MakeStep(std::mt19937& rng, int step, bool jump) {
   ControlInput in;
   in.step = step;
   in.p_tcp_W = Eigen::Vector3d(0.0, 0.0, 0.11);
   for (int f = 0; f < 5; ++f) {
-    const Eigen::Vector3d c = OnSphere(rng);
+    const Eigen::Vector3d c = FingerContact(rng, f, step, jump);
     FingerInput fi;
     fi.finger = f;
     fi.pad = f;
@@ -49,14 +59,14 @@ ControlInput MakeStep(std::mt19937& rng, int step) {
   return in;
 }
 
-void Run(benchmark::State& state, const ExplorationParams& params) {
+void Run(benchmark::State& state, const ExplorationParams& params, bool jump = false) {
   const int n = static_cast<int>(state.range(0));
   ControlCore core = MakeCore(params, n);
   std::mt19937 rng(7);
   ControlOutput out;
   int step = 0;
   for (auto _ : state) {
-    ControlInput in = MakeStep(rng, ++step);
+    ControlInput in = MakeStep(rng, ++step, jump);
     core.Update(in, &out);
     benchmark::DoNotOptimize(out.v_tcp_W);
   }
@@ -71,15 +81,31 @@ void BM_ControlUpdate_Analytic(benchmark::State& state) {
   Run(state, p);
 }
 
+void BM_ControlUpdate_WorstCase(benchmark::State& state) { Run(state, ExplorationParams{}, true); }
+
 // the naive direct sum: no clustering (one cluster per contact)
 void BM_ControlUpdate_Unclustered(benchmark::State& state) {
   ExplorationParams p;
-  p.field.cluster_cell = 1e-4;
+  p.field.cluster_cell = 2e-4;
   Run(state, p);
 }
 
+// one contact normal from the hull of its neighbourhood (IV.D)
+void BM_HullNormal(benchmark::State& state) {
+  std::mt19937 rng(5);
+  const Eigen::Vector3d pc = OnSphere(rng);
+  std::vector<Eigen::Vector3d> nb;
+  while (static_cast<int>(nb.size()) < state.range(0)) {
+    const Eigen::Vector3d q = OnSphere(rng);
+    if ((q - pc).norm() < 0.025) nb.push_back(q);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(EstimateContactNormal(pc, nb, pc));
+}
+
+BENCHMARK(BM_HullNormal)->Arg(8)->Arg(16)->Arg(24)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlUpdate_Window)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlUpdate_Analytic)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlUpdate_WorstCase)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlUpdate_Unclustered)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,11 +1,13 @@
 #include "tactex/exploration/control_core.hpp"
 
+#include <algorithm>
+
 #include "tactex/exploration/velocity_decomposition.hpp"
 
 namespace tactex::exploration {
 
 ControlCore::ControlCore(const ExplorationParams& params, const ObjectEstimate& estimate)
-    : params_(params), field_(params.field, estimate) {
+    : params_(params), field_(params.field, estimate, params.contact.normal_radius) {
   params_.Validate();
 }
 
@@ -43,7 +45,7 @@ void ControlCore::AddContacts(const ControlInput& in, ControlOutput* out) {
 }
 
 void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<SourceGroup>& groups,
-                                   ControlOutput* out) const {
+                                   ControlOutput* out) {
   const std::size_t n = in.fingers.size();
   out->v_rcp_W.assign(n, Eigen::Vector3d::Zero());
   out->finger_states.assign(n, FingerState::kNonContact);
@@ -61,9 +63,7 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
       // IV.D: the normal from the hull of P_r^s, oriented toward the finger
       Eigen::Vector3d hint = f.p_W - contact->p_W;
       if (hint.norm() < 1e-4) hint = contact->p_W - field_.space().X_WB.translation();
-      const auto near = field_.repulsive().Within(contact->p_W, params_.contact.normal_radius,
-                                                  params_.contact.max_hull_points);
-      const NormalEstimate est = EstimateContactNormal(contact->p_W, near, hint);
+      const NormalEstimate est = ContactNormal(f.pad, in.step, contact->p_W, hint);
       out->normals[i] = est;
       // contact state: v projected onto the tangent plane; else the primary v
       if (est.valid && !in.reconfiguring) v = ProjectOntoTangentPlane(v, est.n_W);
@@ -76,6 +76,27 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
     }
     out->v_rcp_W[i] = v;
   }
+}
+
+NormalEstimate ControlCore::ContactNormal(int pad, int step, const Eigen::Vector3d& p_c,
+                                         const Eigen::Vector3d& hint) {
+  auto it = std::find_if(normal_cache_.begin(), normal_cache_.end(),
+                         [&](const CachedNormal& c) { return c.pad == pad; });
+  if (it == normal_cache_.end()) {
+    normal_cache_.push_back(CachedNormal{});
+    it = normal_cache_.end() - 1;
+    it->pad = pad;
+    it->step = -1 - params_.contact.normal_max_age;
+  }
+  const ContactParams& cp = params_.contact;
+  if (step - it->step <= cp.normal_max_age && (p_c - it->p_c).norm() <= cp.normal_reuse_distance)
+    return it->est;
+  // P_r^s: the cluster centroids within s of the contact, nearest first, capped
+  const auto near = field_.repulsive().Within(p_c, cp.normal_radius, cp.max_hull_points);
+  it->est = EstimateContactNormal(p_c, near, hint);
+  it->step = step;
+  it->p_c = p_c;
+  return it->est;
 }
 
 void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGroup>& groups,

@@ -56,6 +56,8 @@ void ContactParams::Validate() const {
   Positive("contact.normal_radius", normal_radius);
   Check(max_hull_points >= 5 && max_hull_points <= 256, "contact.max_hull_points",
         max_hull_points, "in [5, 256]");
+  NonNegative("contact.normal_reuse_distance", normal_reuse_distance);
+  NonNegative("contact.normal_max_age", normal_max_age);
 }
 
 void DeadlockParams::Validate() const {

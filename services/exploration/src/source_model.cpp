@@ -8,20 +8,27 @@ namespace tactex::exploration {
 
 // ---------------------------------------------------------------- clusters
 
-RepulsiveClusters::RepulsiveClusters(double cell) : cell_(cell) {}
+RepulsiveClusters::RepulsiveClusters(double cell, double neighbour_radius)
+    : cell_(cell), coarse_(neighbour_radius + cell) {}
 
-std::int64_t RepulsiveClusters::Key(int i, int j, int k) const {
+std::int64_t RepulsiveClusters::KeyOf(const Eigen::Vector3d& p, double cell, int di, int dj, int dk) {
+  return Key(static_cast<int>(std::floor(p.x() / cell)) + di,
+             static_cast<int>(std::floor(p.y() / cell)) + dj,
+             static_cast<int>(std::floor(p.z() / cell)) + dk);
+}
+
+std::int64_t RepulsiveClusters::Key(int i, int j, int k) {
   // 21 bits per axis: +-1e6 cells, far beyond any hand workspace
   const auto u = [](int v) { return static_cast<std::int64_t>(v + (1 << 20)) & 0x1FFFFF; };
   return (u(i) << 42) | (u(j) << 21) | u(k);
 }
 
 void RepulsiveClusters::Add(const Eigen::Vector3d& p) {
-  const int i = static_cast<int>(std::floor(p.x() / cell_));
-  const int j = static_cast<int>(std::floor(p.y() / cell_));
-  const int k = static_cast<int>(std::floor(p.z() / cell_));
-  auto [it, inserted] = index_.try_emplace(Key(i, j, k), static_cast<std::uint32_t>(sum_.size()));
+  auto [it, inserted] = index_.try_emplace(KeyOf(p, cell_), static_cast<std::uint32_t>(sum_.size()));
   if (inserted) {
+    // the centroid stays inside its cell, so within one cell of this point:
+    // coarse cells of edge radius + cell find it from any query in 3x3x3
+    coarse_index_[KeyOf(p, coarse_)].push_back(it->second);
     sum_.push_back(p);
     set_.Push(p, 1.0);
   } else {
@@ -35,6 +42,7 @@ void RepulsiveClusters::Add(const Eigen::Vector3d& p) {
 
 void RepulsiveClusters::Clear() {
   index_.clear();
+  coarse_index_.clear();
   sum_.clear();
   set_.Clear();
   raw_ = 0;
@@ -43,19 +51,18 @@ void RepulsiveClusters::Clear() {
 std::vector<Eigen::Vector3d> RepulsiveClusters::Within(const Eigen::Vector3d& p, double radius,
                                                        int max_count) const {
   std::vector<std::pair<double, Eigen::Vector3d>> found;
-  const int r = static_cast<int>(std::ceil(radius / cell_));
-  const int ci = static_cast<int>(std::floor(p.x() / cell_));
-  const int cj = static_cast<int>(std::floor(p.y() / cell_));
-  const int ck = static_cast<int>(std::floor(p.z() / cell_));
   const double r2 = radius * radius;
-  for (int i = ci - r; i <= ci + r; ++i)
-    for (int j = cj - r; j <= cj + r; ++j)
-      for (int k = ck - r; k <= ck + r; ++k) {
-        const auto it = index_.find(Key(i, j, k));
-        if (it == index_.end()) continue;
-        const Eigen::Vector3d c = set_.At(it->second);
-        const double d2 = (c - p).squaredNorm();
-        if (d2 < r2) found.emplace_back(d2, c);
+  const int r = static_cast<int>(std::ceil((radius + cell_) / coarse_));
+  for (int i = -r; i <= r; ++i)
+    for (int j = -r; j <= r; ++j)
+      for (int k = -r; k <= r; ++k) {
+        const auto it = coarse_index_.find(KeyOf(p, coarse_, i, j, k));
+        if (it == coarse_index_.end()) continue;
+        for (std::uint32_t c : it->second) {
+          const Eigen::Vector3d q = set_.At(c);
+          const double d2 = (q - p).squaredNorm();
+          if (d2 < r2) found.emplace_back(d2, q);
+        }
       }
   const auto by_distance = [](const auto& a, const auto& b) { return a.first < b.first; };
   if (static_cast<int>(found.size()) > max_count) {
@@ -97,8 +104,9 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
 
 // ---------------------------------------------------------------- field
 
-SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est)
-    : params_(params), repulsive_(params.cluster_cell) {
+SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
+                         double neighbour_radius)
+    : params_(params), repulsive_(params.cluster_cell, neighbour_radius) {
   params_.Validate();
   est.Validate();
   space_.X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();

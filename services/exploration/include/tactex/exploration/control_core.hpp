@@ -63,13 +63,22 @@ class ControlCore {
  private:
   void AddContacts(const ControlInput& in, ControlOutput* out);
   void FingerVelocities(const ControlInput& in, const std::vector<SourceGroup>& groups,
-                        ControlOutput* out) const;
+                        ControlOutput* out);
+  NormalEstimate ContactNormal(int pad, int step, const Eigen::Vector3d& p_c,
+                               const Eigen::Vector3d& hint);
   void TcpAndPalm(const ControlInput& in, const std::vector<SourceGroup>& groups,
                   ControlOutput* out) const;
 
   ExplorationParams params_;
   SourceField field_;
   std::vector<ContactPoint> cloud_;
+  struct CachedNormal {
+    int pad = -1;
+    int step = 0;
+    Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
+    NormalEstimate est;
+  };
+  std::vector<CachedNormal> normal_cache_;  ///< one per finger pad seen
 };
 
 }  // namespace tactex::exploration

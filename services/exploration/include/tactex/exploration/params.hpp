@@ -45,7 +45,11 @@ struct VelocityParams {
 /// Contact state and normal estimation (paper IV.D).
 struct ContactParams {
   double normal_radius = 0.025;  ///< s: sources within s of the contact [m]
-  int max_hull_points = 24;      ///< cap on the nearest cluster centroids used
+  int max_hull_points = 16;      ///< cap on the nearest cluster centroids used
+  /// A finger's last normal is reused while its contact stays this close to
+  /// where it was estimated [m] (the normal varies slowly; saves a qhull call).
+  double normal_reuse_distance = 0.003;
+  int normal_max_age = 10;       ///< ... and for at most this many steps
   void Validate() const;
 };
 

@@ -18,7 +18,9 @@ namespace tactex::exploration {
 /// count is bounded by the explored surface area / cell^2, not by contacts.
 class RepulsiveClusters {
  public:
-  explicit RepulsiveClusters(double cell);
+  /// cell: cluster edge [m]; neighbour_radius: the largest radius Within()
+  /// is asked for (sizes a coarse index so a query touches 27 coarse cells).
+  RepulsiveClusters(double cell, double neighbour_radius = 0.025);
   void Add(const Eigen::Vector3d& p_W);
   void Clear();
   const PointSet& centroids() const { return set_; }
@@ -28,9 +30,12 @@ class RepulsiveClusters {
   std::vector<Eigen::Vector3d> Within(const Eigen::Vector3d& p_W, double radius, int max_count) const;
 
  private:
-  std::int64_t Key(int i, int j, int k) const;
+  static std::int64_t Key(int i, int j, int k);
+  static std::int64_t KeyOf(const Eigen::Vector3d& p, double cell, int di = 0, int dj = 0, int dk = 0);
   double cell_;
+  double coarse_;
   std::unordered_map<std::int64_t, std::uint32_t> index_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> coarse_index_;
   std::vector<Eigen::Vector3d> sum_;
   PointSet set_;
   std::size_t raw_ = 0;
@@ -51,7 +56,8 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
 /// State of the dynamic potential field (paper IV.B): P_a and clustered P_r.
 class SourceField {
  public:
-  SourceField(const FieldParams& params, const ObjectEstimate& est);
+  SourceField(const FieldParams& params, const ObjectEstimate& est,
+              double neighbour_radius = 0.025);
 
   const ExplorationSpace& space() const { return space_; }
   const PointSet& attractive() const { return attractive_; }
