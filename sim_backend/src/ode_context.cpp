@@ -1,0 +1,66 @@
+#include "ode_context.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+#include <mutex>
+
+#include <ode/ode.h>
+
+namespace tactex::sim {
+namespace {
+
+std::mutex g_mutex;   // guards g_refcount and the ODE init/close calls
+int g_refcount = 0;   // ODE's own init guard: the one allowed global
+thread_local std::vector<std::string> t_messages;
+
+std::string Format(const char* kind, int num, const char* msg, va_list ap) {
+  char buf[512];
+  std::vsnprintf(buf, sizeof(buf), msg, ap);
+  return std::string(kind) + " " + std::to_string(num) + ": " + buf;
+}
+
+extern "C" void OnOdeMessage(int num, const char* msg, va_list ap) {
+  // non-fatal: record, ODE continues; never throws
+  if (t_messages.size() < 64) t_messages.push_back(Format("ODE message", num, msg, ap));
+}
+
+extern "C" void OnOdeFatal(int num, const char* msg, va_list ap) {
+  // ODE aborts after this returns: leave a readable trace first
+  std::string text = Format("ODE assertion", num, msg, ap);
+  std::fprintf(stderr, "tactex sim backend: %s (ODE will terminate the process)\n", text.c_str());
+  std::fflush(stderr);
+  if (t_messages.size() < 64) t_messages.push_back(std::move(text));
+}
+
+}  // namespace
+
+OdeContext::OdeContext() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (g_refcount++ == 0) {
+    dInitODE2(0);
+    dSetMessageHandler(&OnOdeMessage);
+    dSetErrorHandler(&OnOdeFatal);
+    dSetDebugHandler(&OnOdeFatal);
+  }
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+OdeContext::~OdeContext() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (--g_refcount == 0) dCloseODE();
+}
+
+void OdeContext::PrepareThread() { dAllocateODEDataForThread(dAllocateMaskAll); }
+
+std::vector<std::string> OdeContext::TakeMessages() {
+  std::vector<std::string> out;
+  out.swap(t_messages);
+  return out;
+}
+
+int OdeContext::RefCount() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  return g_refcount;
+}
+
+}  // namespace tactex::sim

@@ -1,0 +1,192 @@
+#include "sim_world.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "ode_util.hpp"
+#include "world_builder.hpp"
+
+namespace tactex::sim {
+namespace {
+
+const GeomTag& Tag(dGeomID g) { return *static_cast<const GeomTag*>(dGeomGetData(g)); }
+
+// distance from p (pad frame) to the outside of the pad shape, <= 0 inside
+double OutsideDistance(const hal::Shape& s, const Eigen::Vector3d& p) {
+  switch (s.kind) {
+    case hal::Shape::Kind::kSphere: return p.norm() - s.radius;
+    case hal::Shape::Kind::kBox: return (p.cwiseAbs() - 0.5 * s.size).maxCoeff();
+    case hal::Shape::Kind::kCapsule: {
+      double z = std::max(-0.5 * s.length, std::min(0.5 * s.length, p.z()));
+      return (p - Eigen::Vector3d(0, 0, z)).norm() - s.radius;
+    }
+    case hal::Shape::Kind::kCylinder:
+      return std::max(std::hypot(p.x(), p.y()) - s.radius, std::abs(p.z()) - 0.5 * s.length);
+  }
+  return 1e9;
+}
+
+}  // namespace
+
+SimWorld::SimWorld(std::shared_ptr<const hal::HandDescription> hand, std::shared_ptr<const ObjectModel> object,
+                   const SimParams& params, double control_period_s)
+    : hand_(std::move(hand)), object_(std::move(object)), params_(params) {
+  if (!hand_) throw std::invalid_argument("BackendConfig.hand is required");
+  if (!(std::isfinite(control_period_s) && control_period_s > 0 && control_period_s <= 10))
+    throw std::invalid_argument("BackendConfig.control_period_s must be in (0, 10] s");
+  params_.Validate();
+  dt_ = control_period_s / params_.substeps;
+  world_ = dWorldCreate();
+  robot_space_ = dSimpleSpaceCreate(nullptr);
+  contacts_ = dJointGroupCreate(0);
+  ConfigureWorld();
+  try {
+    WorldBuilder::Build(*this);
+  } catch (...) {
+    Destroy();
+    throw;
+  }
+  pad_hits_.assign(hand_->pads().size(), RawPadContact{});
+  pads_of_body_.assign(bodies_.size(), {});
+  for (size_t p = 0; p < hand_->pads().size(); ++p) {
+    int b = links_[hand_->pads()[p].link].body;
+    if (b >= 0) pads_of_body_[b].push_back(static_cast<int>(p));
+  }
+  contact_buf_.resize(params_.max_contacts_per_pair);
+  actuators_.Build(*this);
+}
+
+SimWorld::~SimWorld() { Destroy(); }
+
+void SimWorld::Destroy() {
+  if (!world_) return;
+  if (object_geom_) dGeomDestroy(object_geom_);
+  if (ground_) dGeomDestroy(ground_);
+  if (mesh_data_) dGeomTriMeshDataDestroy(mesh_data_);
+  dSpaceDestroy(robot_space_);  // destroys the robot geoms it contains
+  dJointGroupDestroy(contacts_);
+  dWorldDestroy(world_);  // destroys bodies and joints
+  world_ = nullptr;
+}
+
+void SimWorld::ConfigureWorld() {
+  dWorldSetGravity(world_, 0, 0, -9.81);
+  dWorldSetERP(world_, params_.erp);
+  dWorldSetCFM(world_, params_.cfm);
+  dWorldSetContactMaxCorrectingVel(world_, params_.contact_max_correcting_vel);
+  dWorldSetContactSurfaceLayer(world_, params_.contact_surface_layer);
+  dWorldSetQuickStepNumIterations(world_, params_.solver_iterations);
+  dWorldSetQuickStepW(world_, params_.sor);
+  dWorldSetAutoDisableFlag(world_, 0);
+}
+
+hal::Status SimWorld::Advance() {
+  if (faulted()) return hal::Status::Fault(fault_ + " (re-configure to reset)");
+  OdeContext::PrepareThread();
+  for (auto& h : pad_hits_) h = RawPadContact{};
+  // a state corrupted between steps must never reach ODE (its asserts abort)
+  fault_ = CheckBodies();
+  if (faulted()) return hal::Status::Fault(fault_);
+  for (int k = 0; k < params_.substeps; ++k) {
+    hal::Status s = Substep(k);
+    if (!s.ok()) return s;
+  }
+  time_ += dt_ * params_.substeps;
+  return hal::Status::Ok();
+}
+
+hal::Status SimWorld::Substep(int k) {
+  actuators_.Apply(*this);
+  Collide(k);
+  // quickstep reorders constraints with ODE's process-wide random generator:
+  // each world carries its own seed so results do not depend on other worlds
+  dRandSetSeed(rand_seed_);
+  dWorldQuickStep(world_, dt_);
+  rand_seed_ = dRandGetSeed();
+  dJointGroupEmpty(contacts_);
+  std::vector<std::string> msgs = OdeContext::TakeMessages();
+  if (!msgs.empty() && params_.fault_on_ode_message) fault_ = msgs.front();
+  if (fault_.empty()) fault_ = CheckBodies();
+  if (!faulted()) return hal::Status::Ok();
+  std::ostringstream s;
+  s << fault_ << " at t = " << time_ + dt_ * (k + 1) << " s";
+  fault_ = s.str();
+  return hal::Status::Fault(fault_);
+}
+
+std::string SimWorld::CheckBodies() const {
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    dBodyID b = bodies_[i];
+    const Eigen::Vector3d p = ToEigen(dBodyGetPosition(b)), v = ToEigen(dBodyGetLinearVel(b));
+    const Eigen::Vector3d w = ToEigen(dBodyGetAngularVel(b));
+    const dReal* q = dBodyGetQuaternion(b);
+    bool finite = p.allFinite() && v.allFinite() && w.allFinite();
+    for (int k = 0; k < 4; ++k) finite = finite && std::isfinite(q[k]);
+    std::ostringstream s;
+    if (!finite) {
+      s << "body '" << body_names_[i] << "' has a non-finite state";
+    } else if (v.norm() > params_.max_linear_speed) {
+      s << "body '" << body_names_[i] << "' linear speed " << v.norm() << " m/s exceeds max_linear_speed "
+        << params_.max_linear_speed;
+    } else if (w.norm() > params_.max_angular_speed) {
+      s << "body '" << body_names_[i] << "' angular speed " << w.norm() << " rad/s exceeds max_angular_speed "
+        << params_.max_angular_speed;
+    }
+    if (!s.str().empty()) return s.str();
+  }
+  return {};
+}
+
+void SimWorld::Collide(int substep) {
+  substep_ = substep;
+  if (object_geom_) dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), object_geom_, this, &NearCallback);
+  dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), ground_, this, &NearCallback);
+  if (params_.self_collision) dSpaceCollide(robot_space_, this, &NearCallback);
+}
+
+void SimWorld::NearCallback(void* data, dGeomID o1, dGeomID o2) {
+  // a C callback: nothing here may throw
+  static_cast<SimWorld*>(data)->HandleContacts(o1, o2);
+}
+
+void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
+  const GeomTag& t1 = Tag(o1);
+  const GeomTag& t2 = Tag(o2);
+  if (t1.body < 0 && t2.body < 0) return;  // static against static
+  const bool self = t1.kind == GeomTag::Kind::kRobot && t2.kind == GeomTag::Kind::kRobot;
+  if (self) {
+    const int nb = static_cast<int>(bodies_.size());
+    int a = t1.body < 0 ? nb : t1.body, b = t2.body < 0 ? nb : t2.body;
+    if (!self_allowed_[a * (nb + 1) + b]) return;
+  }
+  const int n = dCollide(o1, o2, static_cast<int>(contact_buf_.size()), &contact_buf_[0].geom, sizeof(dContact));
+  const bool object = t1.kind == GeomTag::Kind::kObject || t2.kind == GeomTag::Kind::kObject;
+  const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
+  for (int i = 0; i < n; ++i) {
+    dContact& c = contact_buf_[i];
+    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    c.surface.mu = params_.friction;
+    c.surface.soft_erp = params_.contact_erp;
+    c.surface.soft_cfm = params_.contact_cfm;
+    dJointID j = dJointCreateContact(world_, contacts_, &c);
+    dJointAttach(j, t1.body >= 0 ? bodies_[t1.body] : nullptr, t2.body >= 0 ? bodies_[t2.body] : nullptr);
+    if (object && robot.body >= 0) RecordPadContact(robot.body, ToEigen(c.geom.pos));
+  }
+}
+
+void SimWorld::RecordPadContact(int body, const Eigen::Vector3d& p_W) {
+  // only the object counts, and only inside a pad's area (paper III)
+  for (int p : pads_of_body_[body]) {
+    RawPadContact& h = pad_hits_[p];
+    if (h.substep == substep_) continue;  // first contact of this substep wins
+    const hal::PadInfo& pad = hand_->pads()[p];
+    const Eigen::Isometry3d X_WS = BodyPose(bodies_[body]) * links_[pad.link].X_BL * pad.shape.X_LS;
+    if (OutsideDistance(pad.shape, X_WS.inverse() * p_W) > params_.pad_region_margin) continue;
+    h.in_contact = true;
+    h.p_W = p_W;
+    h.substep = substep_;
+  }
+}
+
+}  // namespace tactex::sim

@@ -1,0 +1,89 @@
+// The scene object, the self-collision filter and the start-pose check.
+#include <stdexcept>
+
+#include "ode_util.hpp"
+#include "sim_world.hpp"
+#include "world_builder.hpp"
+
+namespace tactex::sim {
+namespace {
+
+using Kind = hal::ObjectSpec::Kind;
+
+struct PairScan {
+  std::vector<std::pair<dGeomID, dGeomID>> pairs;
+};
+
+// collects pairs of geoms that touch (no contact joints)
+void ScanCallback(void* data, dGeomID o1, dGeomID o2) {
+  dContactGeom c;
+  if (dCollide(o1, o2, 1, &c, sizeof(dContactGeom)) > 0)
+    static_cast<PairScan*>(data)->pairs.emplace_back(o1, o2);
+}
+
+const GeomTag& Tag(dGeomID g) { return *static_cast<const GeomTag*>(dGeomGetData(g)); }
+
+}  // namespace
+
+void WorldBuilder::BuildObject(SimWorld& w) {
+  if (!w.object_) return;
+  const hal::ObjectSpec& o = w.object_->spec();
+  switch (o.kind) {
+    case Kind::kSphere: w.object_geom_ = dCreateSphere(nullptr, o.radius); break;
+    case Kind::kCylinder: w.object_geom_ = dCreateCylinder(nullptr, o.radius, o.length); break;
+    case Kind::kCapsule: w.object_geom_ = dCreateCapsule(nullptr, o.radius, o.length); break;
+    case Kind::kBox: w.object_geom_ = dCreateBox(nullptr, o.size.x(), o.size.y(), o.size.z()); break;
+    case Kind::kMesh: {
+      const TriangleMesh& m = w.object_->mesh();
+      for (const auto& v : m.vertices) w.mesh_vertices_.insert(w.mesh_vertices_.end(), {v.x(), v.y(), v.z()});
+      for (const auto& t : m.triangles)
+        for (int i : t) w.mesh_indices_.push_back(static_cast<dTriIndex>(i));
+      w.mesh_data_ = dGeomTriMeshDataCreate();
+      dGeomTriMeshDataBuildDouble(w.mesh_data_, w.mesh_vertices_.data(), 3 * sizeof(double),
+                                  static_cast<int>(m.vertices.size()), w.mesh_indices_.data(),
+                                  static_cast<int>(w.mesh_indices_.size()), 3 * sizeof(dTriIndex));
+      w.object_geom_ = dCreateTriMesh(nullptr, w.mesh_data_, nullptr, nullptr, nullptr);
+      break;
+    }
+  }
+  // static geom, no body: the object cannot move
+  dMatrix3 R;
+  RotationToOde(o.X_WO.linear(), R);
+  dGeomSetPosition(w.object_geom_, o.X_WO.translation().x(), o.X_WO.translation().y(), o.X_WO.translation().z());
+  dGeomSetRotation(w.object_geom_, R);
+  w.tags_.push_back(GeomTag{GeomTag::Kind::kObject, -1, -1});
+  dGeomSetData(w.object_geom_, &w.tags_.back());
+}
+
+void WorldBuilder::BuildSelfFilter(SimWorld& w) {
+  const int nb = static_cast<int>(w.bodies_.size());
+  auto idx = [nb](int b) { return b < 0 ? nb : b; };
+  w.self_allowed_.assign((nb + 1) * (nb + 1), w.params_.self_collision ? 1 : 0);
+  auto forbid = [&](int a, int b) {
+    w.self_allowed_[idx(a) * (nb + 1) + idx(b)] = 0;
+    w.self_allowed_[idx(b) * (nb + 1) + idx(a)] = 0;
+  };
+  for (int b = -1; b < nb; ++b) forbid(b, b);
+  // neighbours: bodies joined by a joint
+  for (const auto& j : w.joints_) {
+    const auto& info = w.hand_->joints()[j.joint];
+    forbid(w.links_[info.child_link].body, w.links_[info.parent_link].body);
+  }
+  // pairs already touching in the start pose (designed overlaps at the knuckles)
+  PairScan scan;
+  dSpaceCollide(w.robot_space_, &scan, &ScanCallback);
+  for (const auto& [g1, g2] : scan.pairs) forbid(Tag(g1).body, Tag(g2).body);
+}
+
+void WorldBuilder::CheckStartPose(SimWorld& w) {
+  if (!w.object_geom_) return;
+  PairScan scan;
+  dSpaceCollide2(reinterpret_cast<dGeomID>(w.robot_space_), w.object_geom_, &scan, &ScanCallback);
+  for (const auto& [g1, g2] : scan.pairs) {
+    const GeomTag& t = Tag(g1).kind == GeomTag::Kind::kRobot ? Tag(g1) : Tag(g2);
+    throw std::invalid_argument("object.pose: the object intersects link '" + w.hand_->links()[t.link].name +
+                                "' in the hand's start (home) pose");
+  }
+}
+
+}  // namespace tactex::sim

@@ -1,0 +1,172 @@
+// A fingertip pushed onto each kind of object: contacts on the true surface,
+// a static object, silent pads elsewhere, deterministic results.
+#include <gtest/gtest.h>
+
+#include "sim_test_util.hpp"
+
+namespace tactex::sim {
+namespace {
+
+using Kind = hal::ObjectSpec::Kind;
+using test::At;
+
+constexpr double kGap = 0.006;  // free travel before the pad meets the object [m]
+
+struct Case {
+  const char* name;
+  hal::ObjectSpec object;
+  double top;  // height of the object's top above its centre [m]
+};
+
+Eigen::Matrix3d Rot(double angle, const Eigen::Vector3d& axis) { return Eigen::AngleAxisd(angle, axis).toRotationMatrix(); }
+
+// an object of the kind with its top kGap below the index pad
+Case Place(const char* name, hal::ObjectSpec o, double top, const Eigen::Matrix3d& R) {
+  const auto& hand = *test::Hand();
+  SimBackend probe;
+  EXPECT_TRUE(probe.OnConfigure(test::Config(std::nullopt)).ok());
+  const int pad = hand.rcps()[hand.FindRcp("index_tip")].pad;
+  const Eigen::Vector3d tip = probe.world()->RcpPosition(hand.FindRcp("index_tip"));
+  const double r_pad = hand.pads()[pad].shape.radius;
+  o.X_WO = At(tip - Eigen::Vector3d(0, 0, r_pad + kGap + top), R);
+  return {name, o, top};
+}
+
+std::vector<Case> Cases() {
+  std::vector<Case> c;
+  hal::ObjectSpec s;
+  s.kind = Kind::kSphere;
+  s.radius = 0.03;
+  c.push_back(Place("sphere", s, 0.03, Eigen::Matrix3d::Identity()));
+  s.kind = Kind::kCylinder;
+  s.length = 0.09;
+  c.push_back(Place("cylinder", s, 0.03, Rot(M_PI / 2, Eigen::Vector3d::UnitX())));
+  s.kind = Kind::kBox;
+  s.size = {0.06, 0.06, 0.04};
+  c.push_back(Place("box", s, 0.02, Rot(0.3, Eigen::Vector3d::UnitZ())));
+  s.kind = Kind::kCapsule;
+  s.radius = 0.02;
+  s.length = 0.06;
+  c.push_back(Place("capsule", s, 0.02, Rot(M_PI / 2, Eigen::Vector3d::UnitY())));
+  s.kind = Kind::kMesh;
+  s.mesh_path = test::SourcePath("models/objects/telephone_receiver.obj");
+  c.push_back(Place("receiver_mesh", s, 0.025, Rot(M_PI / 2, Eigen::Vector3d::UnitZ())));
+  return c;
+}
+
+struct Trace {
+  std::vector<std::vector<hal::PadReading>> pads;  // per period
+  bool ok = true;
+};
+
+Trace PushIndex(const hal::ObjectSpec& o, int periods, const std::string& options = "") {
+  Trace t;
+  auto b = test::Make(test::Config(o, options));
+  if (!b) return {{}, false};
+  const int rcp = test::Hand()->FindRcp("index_tip");
+  EXPECT_TRUE(b->WriteCartesian(test::Push(rcp, {0, 0, -0.02}, 2.0)).ok());
+  for (int k = 0; k < periods; ++k) {
+    hal::Status s = b->Advance();
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    if (!s.ok()) return {t.pads, false};
+    std::vector<hal::PadReading> r;
+    EXPECT_TRUE(b->ReadPads(&r).ok());
+    t.pads.push_back(r);
+  }
+  // a static geom: the object has not moved
+  const Eigen::Isometry3d X = b->world()->ObjectPose();
+  EXPECT_LT((X.matrix() - o.X_WO.matrix()).norm(), 1e-12);
+  return t;
+}
+
+class FingertipPush : public ::testing::TestWithParam<int> {};
+
+TEST_P(FingertipPush, ContactsLieOnTheTrueSurfaceAndOtherPadsStaySilent) {
+  const Case c = Cases()[GetParam()];
+  SCOPED_TRACE(c.name);
+  SimBackend gt_backend;
+  ASSERT_TRUE(gt_backend.OnConfigure(test::Config(c.object)).ok());
+  const hal::GroundTruthInterface& gt = *gt_backend.ground_truth();
+  const auto& hand = *test::Hand();
+  const int index_pad = hand.FindPad("index_pad");
+  Trace t = PushIndex(c.object, 40);
+  ASSERT_TRUE(t.ok);
+  int first = -1, index_contacts = 0;
+  double worst = 0.0;
+  for (size_t k = 0; k < t.pads.size(); ++k) {
+    for (size_t p = 0; p < t.pads[k].size(); ++p) {
+      const auto& r = t.pads[k][p];
+      if (!r.in_contact) continue;
+      worst = std::max(worst, gt.DistanceToSurface(r.p_W));
+      EXPECT_FALSE(hand.pads()[p].is_palm) << hand.pads()[p].name;
+      EXPECT_NE(hand.pads()[p].name, "thumb_pad");
+    }
+    if (t.pads[k][index_pad].in_contact) {
+      ++index_contacts;
+      if (first < 0) first = static_cast<int>(k);
+    }
+  }
+  EXPECT_LT(worst, 1e-3) << "a contact was reported " << worst * 1e3 << " mm from the surface";
+  ASSERT_GE(first, 0) << "the index pad never touched the " << c.name;
+  EXPECT_GE(first, 3) << "contact before the free travel of " << kGap << " m was covered";
+  // keeps touching while it keeps pushing
+  EXPECT_GE(index_contacts, static_cast<int>(t.pads.size()) - first - 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, FingertipPush, ::testing::Range(0, 5),
+                         [](const ::testing::TestParamInfo<int>& i) { return std::string(Cases()[i.param].name); });
+
+TEST(FingertipPush, SameSceneAndCommandsGiveTheSameContactsTwice) {
+  const Case c = Cases()[4];  // the mesh: the most involved collider
+  Trace a = PushIndex(c.object, 30), b = PushIndex(c.object, 30);
+  ASSERT_EQ(a.pads.size(), b.pads.size());
+  int contacts = 0;
+  for (size_t k = 0; k < a.pads.size(); ++k)
+    for (size_t p = 0; p < a.pads[k].size(); ++p) {
+      ASSERT_EQ(a.pads[k][p].in_contact, b.pads[k][p].in_contact);
+      ASSERT_EQ(a.pads[k][p].p_W, b.pads[k][p].p_W);  // bitwise
+      contacts += a.pads[k][p].in_contact;
+    }
+  EXPECT_GT(contacts, 10);
+}
+
+TEST(FingertipPush, SensorModelQuantisesAndDropsAsConfigured) {
+  const Case c = Cases()[0];
+  const int index_pad = test::Hand()->FindPad("index_pad");
+  Trace q = PushIndex(c.object, 30, "pads: {resolution: 0.004}");
+  int seen = 0;
+  for (const auto& r : q.pads) {
+    if (!r[index_pad].in_contact) continue;
+    ++seen;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::remainder(r[index_pad].p_S[k], 0.004), 0.0, 1e-12);
+  }
+  EXPECT_GT(seen, 5);
+  Trace d = PushIndex(c.object, 30, "pads: {overrides: {index_pad: {dropout: 1.0}}}");
+  for (const auto& r : d.pads) EXPECT_FALSE(r[index_pad].in_contact);
+  Trace n1 = PushIndex(c.object, 30, "pads: {noise_std: 0.002}\nseed: 3");
+  Trace n2 = PushIndex(c.object, 30, "pads: {noise_std: 0.002}\nseed: 3");
+  Trace clean = PushIndex(c.object, 30);
+  EXPECT_EQ(n1.pads.back()[index_pad].p_W, n2.pads.back()[index_pad].p_W);  // seeded
+  EXPECT_GT((n1.pads.back()[index_pad].p_W - clean.pads.back()[index_pad].p_W).norm(), 1e-5);
+}
+
+TEST(FingertipPush, TheGroundIsNotSensed) {
+  // lower the whole hand onto the floor: fingers touch it, no pad reports
+  auto b = test::Make(test::Config(std::nullopt));
+  ASSERT_TRUE(b);
+  const auto& hand = *test::Hand();
+  ASSERT_TRUE(b->WriteCartesian(test::Push(hand.tcp_rcp(), {0, 0, -0.15})).ok());
+  double lowest = 1.0;
+  for (int k = 0; k < 120; ++k) {
+    ASSERT_TRUE(b->Advance().ok());
+    std::vector<hal::PadReading> r;
+    b->ReadPads(&r);
+    for (const auto& p : r) EXPECT_FALSE(p.in_contact);
+    for (size_t i = 0; i < hand.rcps().size(); ++i)
+      if (hand.rcps()[i].pad >= 0) lowest = std::min(lowest, b->world()->RcpPosition(i).z() - hand.pads()[hand.rcps()[i].pad].shape.radius);
+  }
+  EXPECT_LT(lowest, 0.002) << "no fingertip reached the ground";
+}
+
+}  // namespace
+}  // namespace tactex::sim
