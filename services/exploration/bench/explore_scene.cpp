@@ -1,0 +1,82 @@
+// Runs one exploration of a scene on a backend and prints its quality:
+//   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
+// (a tuning and evaluation tool; the DDS apps are the product).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "tactex/exploration/cloud_io.hpp"
+#include "tactex/exploration/evaluation.hpp"
+#include "tactex/exploration/explorer.hpp"
+#include "tactex/exploration/object_estimate.hpp"
+#include "tactex/scenes/scene.hpp"
+
+using namespace tactex;
+
+namespace {
+// TACTEX_TRACE=N: one line every N steps
+struct Trace : exploration::ExplorationObserver {
+  int every = 0;
+  void OnProgress(const exploration::ProgressSample& p) override {
+    if (every <= 0 || p.step % every != 0) return;
+    int touching = 0;
+    for (auto f : p.fingers) touching += f == exploration::FingerState::kContact;
+    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d\n", p.step,
+                exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
+                p.attractive_remaining, touching);
+  }
+  void OnReconfiguration(const exploration::ReconfigurationEvent& e) override {
+    if (every > 0) std::printf("  event %s at %d\n", exploration::EventKindName(e.kind), e.step);
+  }
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s <scene> [steps] [backend] [out.pcd]\n", argv[0]);
+    return 2;
+  }
+  const scenes::Scene scene = scenes::LoadScene(argv[1]);
+  exploration::ExplorationParams params;
+  if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
+  const std::string backend = argc > 3 ? argv[3] : "sim";
+  hal::HardwareHandle hw(hal::PluginLoader().Load(backend));
+  hal::BackendConfig cfg;
+  cfg.hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
+  cfg.object = scene.object;
+  if (backend == "stub") cfg.options_yaml = "time_scale: 0\n";
+  if (!hw.Configure(cfg).ok() || !hw.Activate().ok()) return 1;
+  exploration::ObjectEstimate est;
+  if (scene.object.kind == hal::ObjectSpec::Kind::kMesh) {
+    // meshes: the box from the ground truth's samples (simulation only)
+    const auto s = hw.ground_truth()->SampleSurface(20000, 1);
+    Eigen::Vector3d lo = s[0], hi = s[0];
+    for (const auto& p : s) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+    est.center_W = 0.5 * (lo + hi);
+    est.extents = hi - lo;
+  } else {
+    est = exploration::EstimateFromObject(scene.object);
+  }
+  exploration::Explorer ex(hw, params, est);
+  Trace trace;
+  if (const char* t = std::getenv("TACTEX_TRACE")) trace.every = std::atoi(t);
+  ex.AddObserver(&trace);
+  const auto t0 = std::chrono::steady_clock::now();
+  const hal::Status st = ex.Run();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& r = ex.result();
+  std::printf("scene %s: %s, %d steps, %zu contacts, |P_a| %d -> %zu, reconfigurations %d small + %d large, %.1f s wall\n",
+              scene.name.c_str(), exploration::TerminationReasonName(r.reason), r.steps, r.cloud.size(),
+              r.attractive_initial, r.attractive_remaining.size(), r.reconfigurations_small,
+              r.reconfigurations_large, wall);
+  if (!st.ok()) std::printf("status: %s\n", st.ToString().c_str());
+  if (hw.ground_truth() != nullptr) {
+    const auto q = exploration::EvaluateCloud(r.cloud, *hw.ground_truth());
+    std::printf("coverage %.3f  mean dist %.2f mm  max dist %.2f mm  chamfer %.2f mm  (paper N_r %d)\n",
+                q.coverage, 1e3 * q.mean_distance, 1e3 * q.max_distance, 1e3 * q.chamfer,
+                scene.paper_reconfigurations);
+  }
+  if (argc > 4) exploration::WriteCloudPcd(argv[4], r.cloud);
+  return st.ok() ? 0 : 1;
+}
