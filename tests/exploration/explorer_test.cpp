@@ -131,3 +131,36 @@ TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
 
 }  // namespace
 }  // namespace tactex::exploration
+
+namespace tactex::exploration {
+namespace {
+
+// The ODE simulation's sphere r = 5 cm, close placement (scene sphere_r50_close
+// position), 2500 steps with the default parameters. The floor is what the
+// defaults really reach (measured 0.39), not the 0.90 goal.
+TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
+  const auto available = hal::PluginLoader().Available();
+  if (std::find(available.begin(), available.end(), "sim") == available.end())
+    GTEST_SKIP() << "sim backend not built";
+  auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
+  hal::BackendConfig cfg;
+  cfg.hand = Hand();
+  hal::ObjectSpec o;
+  o.kind = hal::ObjectSpec::Kind::kSphere;
+  o.radius = 0.05;
+  o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  cfg.object = o;
+  ASSERT_TRUE(hw->Configure(cfg).ok());
+  ASSERT_TRUE(hw->Activate().ok());
+  Explorer ex(*hw, ExplorationParams{}, EstimateFromObject(o));
+  ASSERT_TRUE(ex.Run().ok());
+  ASSERT_NE(hw->ground_truth(), nullptr);
+  const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
+  RecordProperty("coverage", std::to_string(q.coverage));
+  EXPECT_GE(q.coverage, 0.30);
+  EXPECT_LT(q.mean_distance, 0.002);
+  EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large, 12);
+}
+
+}  // namespace
+}  // namespace tactex::exploration

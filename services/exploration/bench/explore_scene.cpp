@@ -1,6 +1,7 @@
 // Runs one exploration of a scene on a backend and prints its quality:
 //   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
 // (a tuning and evaluation tool; the DDS apps are the product).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +31,35 @@ struct Trace : exploration::ExplorationObserver {
     if (every > 0) std::printf("  event %s at %d\n", exploration::EventKindName(e.kind), e.step);
   }
 };
+// TACTEX_PARAMS="key=value,...": overrides for tuning runs
+void Override(exploration::ExplorationParams* p, const std::string& spec) {
+  std::size_t pos = 0;
+  while (pos < spec.size()) {
+    const std::size_t end = std::min(spec.find(',', pos), spec.size());
+    const std::string kv = spec.substr(pos, end - pos);
+    const std::size_t eq = kv.find('=');
+    const std::string k = kv.substr(0, eq);
+    const double v = std::atof(kv.substr(eq + 1).c_str());
+    if (k == "nu_tcp_min") p->deadlock.nu_tcp_min = v;
+    else if (k == "nu_rcp_min") p->deadlock.nu_rcp_min = v;
+    else if (k == "nu_rcp2_min") p->deadlock.nu_rcp2_min = v;
+    else if (k == "nu_tcp_max") p->deadlock.nu_tcp_max = v;
+    else if (k == "standoff") p->init.standoff = v;
+    else if (k == "k_cs") p->velocity.k_cs = v;
+    else if (k == "k_cs_perp") p->velocity.k_cs_perp = v;
+    else if (k == "k_v") p->velocity.k_v = v;
+    else if (k == "v_max_tcp") p->velocity.v_max_tcp = v;
+    else if (k == "v_max_rcp") p->velocity.v_max_rcp = v;
+    else if (k == "k_P") p->field.k_P = v;
+    else if (k == "rcp_max_force") p->velocity.rcp_max_force = v;
+    else if (k == "d_min") p->field.d_min = v;
+    else if (k == "palm") p->palm.enabled = v != 0.0;
+    else if (k == "coupling") p->coupling.enabled = v != 0.0;
+    else std::fprintf(stderr, "unknown param %s\n", k.c_str());
+    pos = end + 1;
+  }
+  p->Validate();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,6 +70,7 @@ int main(int argc, char** argv) {
   const scenes::Scene scene = scenes::LoadScene(argv[1]);
   exploration::ExplorationParams params;
   if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
+  if (const char* o = std::getenv("TACTEX_PARAMS")) Override(&params, o);
   const std::string backend = argc > 3 ? argv[3] : "sim";
   hal::HardwareHandle hw(hal::PluginLoader().Load(backend));
   hal::BackendConfig cfg;

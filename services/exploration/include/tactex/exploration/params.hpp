@@ -37,7 +37,7 @@ struct VelocityParams {
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
   double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
   double k_cs_perp = 1.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp
-  double rcp_max_force = 0.0;  ///< virtual actuator force limit [N], <= 0 backend default
+  double rcp_max_force = 30.0; ///< virtual actuator force limit [N], <= 0 backend default
   double tcp_max_force = 0.0;  ///< [N], <= 0 backend default
   void Validate() const;
 };
@@ -56,9 +56,9 @@ struct ContactParams {
 /// Deadlock detection and reconfiguration (paper IV.E). Speeds [m/s].
 struct DeadlockParams {
   double filter_tau = 0.5;       ///< low-pass time constant [s]
-  double nu_tcp_min = 0.0025;    ///< deadlock when nu_tcp below ...
-  double nu_rcp_min = 0.004;     ///< ... and nu_rcp below
-  double nu_rcp2_min = 0.0008;   ///< large reconfiguration when nu_rcp below
+  double nu_tcp_min = 0.003;     ///< deadlock when nu_tcp below ...
+  double nu_rcp_min = 0.008;     ///< ... and nu_rcp below
+  double nu_rcp2_min = 0.002;    ///< large reconfiguration when nu_rcp below
   double nu_tcp_max = 0.010;     ///< small reconfiguration ends above
   int warmup_steps = 40;         ///< no detection during the first steps
   int refractory_steps = 40;     ///< no detection this long after a reconfiguration
