@@ -84,9 +84,8 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   }
 
   Status WriteJoints(const JointCommand& cmd) override {
+    // each write replaces the whole command; kNone leaves a joint undriven
     for (size_t i = 0; i < mode_.size(); ++i) {
-      // kNone keeps the joint's previous command
-      if (cmd.mode[i] == JointCommand::Mode::kNone) continue;
       mode_[i] = cmd.mode[i];
       target_[i] = cmd.target[i];
     }

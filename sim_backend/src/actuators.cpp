@@ -127,10 +127,19 @@ double Actuators::JointMotorVelocity(const SimWorld& w, int jr, double* fmax) co
     return j.mimic->multiplier * JointQd(lr) + kp * (q_ref - q);
   }
   const JointDrive& d = drives_[j.dof_index];
+  double vel = 0.0;
   switch (d.mode) {
-    case Mode::kVelocity: *fmax = d.max_effort; return d.target;
-    case Mode::kPosition: *fmax = d.max_effort; return Clamp(kp * (d.target - q), -vmax, vmax);
+    case Mode::kVelocity: vel = d.target; break;
+    case Mode::kPosition: vel = Clamp(kp * (d.target - q), -vmax, vmax); break;
     case Mode::kNone: break;
+  }
+  if (d.mode != Mode::kNone) {
+    // the drive itself never pushes past a limit within the next substep:
+    // ODE's stop rows alone lose against a strong motor at few iterations
+    *fmax = d.max_effort;
+    if (j.type != hal::JointInfo::Type::kContinuous)
+      vel = Clamp(vel, std::min(0.0, (j.lower - q) / w.dt_), std::max(0.0, (j.upper - q) / w.dt_));
+    return vel;
   }
   // joint friction (Coulomb) + damping as a bound on the braking torque
   *fmax = j.friction + j.damping * std::abs(qd);

@@ -17,8 +17,8 @@ struct PadSensorParams {
 /// Every field has a default; unknown keys are refused.
 struct SimParams {
   // time stepping
-  int substeps = 20;              ///< physics steps per control period, [1, 10000]
-  int solver_iterations = 40;     ///< dWorldQuickStep iterations, [1, 1000]
+  int substeps = 10;              ///< physics steps per control period, [1, 10000]
+  int solver_iterations = 20;     ///< dWorldQuickStep iterations, [1, 1000]
   double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
   // constraint softness (world)
   double erp = 0.2;               ///< joint error reduction parameter, [0, 1]
@@ -37,7 +37,8 @@ struct SimParams {
   double palm_max_torque = 3.0;   ///< default palm orientation torque [N m], (0, 1e4]
   double position_gain = 10.0;    ///< joint position P gain [1/s], (0, 1e4]
   double min_link_mass = 0.01;    ///< floor for link masses [kg], [0, 100]
-  double min_link_inertia = 2e-6; ///< floor for principal inertia moments [kg m^2], [0, 1]
+  double min_link_inertia = 1e-5; ///< floor for principal inertia moments [kg m^2], [0, 1]; keeps
+                                  ///< gram-scale finger links solvable at few iterations
   // staying alive
   double max_linear_speed = 5.0;    ///< a body faster than this is a fault [m/s], (0, 1e6]
   double max_angular_speed = 200.0; ///< [rad/s], (0, 1e6]

@@ -123,17 +123,16 @@ std::string SimWorld::CheckBodies() const {
     const dReal* q = dBodyGetQuaternion(b);
     bool finite = p.allFinite() && v.allFinite() && w.allFinite();
     for (int k = 0; k < 4; ++k) finite = finite && std::isfinite(q[k]);
-    std::ostringstream s;
-    if (!finite) {
-      s << "body '" << body_names_[i] << "' has a non-finite state";
-    } else if (v.norm() > params_.max_linear_speed) {
-      s << "body '" << body_names_[i] << "' linear speed " << v.norm() << " m/s exceeds max_linear_speed "
-        << params_.max_linear_speed;
-    } else if (w.norm() > params_.max_angular_speed) {
-      s << "body '" << body_names_[i] << "' angular speed " << w.norm() << " rad/s exceeds max_angular_speed "
-        << params_.max_angular_speed;
-    }
-    if (!s.str().empty()) return s.str();
+    const double speed = v.norm(), spin = w.norm();
+    if (finite && speed <= params_.max_linear_speed && spin <= params_.max_angular_speed) continue;
+    std::ostringstream s;  // only on the failure path: this runs every substep
+    s << "body '" << body_names_[i] << "' ";
+    if (!finite) s << "has a non-finite state";
+    else if (speed > params_.max_linear_speed)
+      s << "linear speed " << speed << " m/s exceeds max_linear_speed " << params_.max_linear_speed;
+    else
+      s << "angular speed " << spin << " rad/s exceeds max_angular_speed " << params_.max_angular_speed;
+    return s.str();
   }
   return {};
 }

@@ -16,7 +16,9 @@ struct JointState {
   double stamp_s = 0.0;      ///< backend time of the reading [s]
 };
 
-/// Per-coordinate joint command. Modes may be mixed.
+/// Per-coordinate joint command. Modes may be mixed. Each write replaces the
+/// previous command of every joint: a joint in kNone is not driven (it is
+/// held only by its friction) until a later write commands it again.
 struct JointCommand {
   enum class Mode : unsigned char { kNone, kPosition, kVelocity };
   std::vector<Mode> mode;       ///< one per coordinate
