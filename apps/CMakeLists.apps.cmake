@@ -1,0 +1,29 @@
+# DDS apps (issue 5): tactex-server, the tactex client CLI, tactex_bench_dds.
+if(TARGET tactex_dds)
+  find_package(CLI11 CONFIG QUIET)
+  find_package(nlohmann_json 3 REQUIRED)
+
+  add_executable(tactex-server ${CMAKE_CURRENT_SOURCE_DIR}/tactex_server.cpp)
+  target_link_libraries(tactex-server PRIVATE tactex::dds Threads::Threads)
+
+  add_executable(tactex
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_outputs.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp)
+  target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json Threads::Threads)
+
+  # the apps load plugins by name: build them along
+  foreach(plugin tactex_backend_stub tactex_backend_sim)
+    if(TARGET ${plugin})
+      add_dependencies(tactex-server ${plugin})
+      add_dependencies(tactex ${plugin})
+    endif()
+  endforeach()
+  install(TARGETS tactex-server tactex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  if(TACTEX_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactex_bench_dds.cpp)
+    add_executable(tactex_bench_dds ${CMAKE_CURRENT_SOURCE_DIR}/tactex_bench_dds.cpp)
+    target_link_libraries(tactex_bench_dds PRIVATE tactex::dds tactex::idl Threads::Threads)
+    target_include_directories(tactex_bench_dds PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
+  endif()
+endif()

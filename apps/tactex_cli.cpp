@@ -1,0 +1,311 @@
+// tactex: client CLI of the exploration service.
+//   tactex explore [--local [--backend NAME] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
+//   tactex status GOAL_ID | cancel (GOAL_ID | --all --client ID) | list | scenes
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "tactex/dds/exploration_client.hpp"
+#include "tactex/dds/exploration_service.hpp"
+#include "tactex/scenes/scene.hpp"
+#include "tactex_cli.hpp"
+
+namespace {
+
+using namespace tactex;
+using namespace std::chrono_literals;
+std::atomic<bool> g_interrupted{false};
+void OnSignal(int) { g_interrupted = true; }
+
+struct Common {
+  int domain = 0;
+  std::string service = "tactex";
+  std::string qos;
+};
+
+// the live line: step, contacts, attractive sources left, reconfigurations
+class ProgressBar {
+ public:
+  ProgressBar(int steps, bool enabled) : steps_(steps), enabled_(enabled && isatty(2)) {}
+  void Update(const exploration::ProgressSample& p) {
+    std::lock_guard<std::mutex> lock(m_);
+    last_ = p;
+    Draw(false);
+  }
+  void Event(const exploration::ReconfigurationEvent& e) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (e.kind == exploration::ReconfigurationEvent::Kind::kSmallStart) ++small_;
+    if (e.kind == exploration::ReconfigurationEvent::Kind::kLargeStart) ++large_;
+  }
+  void Done() {
+    std::lock_guard<std::mutex> lock(m_);
+    Draw(true);
+    if (enabled_) std::fputc('\n', stderr);
+  }
+
+ private:
+  void Draw(bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - drawn_ < 100ms) return;
+    drawn_ = now;
+    const double f = steps_ > 0 ? std::min(1.0, double(last_.step) / steps_) : 0.0;
+    const int w = 30, n = static_cast<int>(f * w);
+    std::string bar(n, '#');
+    bar += std::string(w - n, '.');
+    char line[256];
+    std::snprintf(line, sizeof line, "\r[%s] step %5d/%d  contacts %6d  attractive %3d/%-3d  reconf %d small %d large  %-12s",
+                  bar.c_str(), last_.step, steps_, last_.contacts, last_.attractive_remaining, last_.attractive_initial,
+                  small_, large_, exploration::ControlStateName(last_.state));
+    if (enabled_) std::fputs(line, stderr);
+  }
+  std::mutex m_;
+  int steps_;
+  bool enabled_;
+  exploration::ProgressSample last_;
+  int small_ = 0, large_ = 0;
+  std::chrono::steady_clock::time_point drawn_{};
+};
+
+int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::string& backend,
+            const std::string& config_file, int steps, const std::string& out_dir,
+            const std::vector<std::string>& params, double timeout_s, bool verbose) {
+  dds::GoalSpec goal = cli::MakeGoal(obj);
+  goal.max_steps = steps;
+  for (const std::string& p : params) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("--param wants NAME=VALUE, got '" + p + "'");
+    goal.params.emplace_back(p.substr(0, eq), std::stod(p.substr(eq + 1)));
+  }
+  Common conn = c;
+  std::unique_ptr<dds::ExplorationService> service;
+  if (local) {
+    dds::ServiceConfig cfg;
+    if (!config_file.empty()) cfg = dds::LoadServiceConfig(config_file);
+    cfg.backend = backend;
+    cfg.domain_id = c.domain;
+    cfg.service_name = "local-" + std::to_string(getpid());
+    if (!c.qos.empty()) cfg.qos_profile_file = c.qos;
+    conn.service = cfg.service_name;
+    service = std::make_unique<dds::ExplorationService>(
+        cfg, verbose ? dds::ExplorationService::LogFn([](const std::string& s) { std::cerr << s << "\n"; })
+                     : dds::ExplorationService::LogFn());
+    service->Start();
+    if (steps <= 0) goal.max_steps = cfg.default_steps;
+  }
+  const int budget = goal.max_steps > 0 ? goal.max_steps : 2500;
+  ProgressBar bar(budget, true);
+  std::mutex m;
+  std::set<std::uint32_t> chunks;
+  dds::GoalId id{};
+  dds::ClientCallbacks cb;
+  cb.on_progress = [&](const dds::GoalId& g, const exploration::ProgressSample& p, std::uint64_t) {
+    if (g == id) bar.Update(p);
+  };
+  cb.on_event = [&](const dds::GoalId& g, const exploration::ReconfigurationEvent& e) {
+    if (g == id) bar.Event(e);
+  };
+  cb.on_cloud = [&](const dds::GoalId& g, std::uint32_t seq, const std::vector<exploration::ContactPoint>&) {
+    std::lock_guard<std::mutex> lock(m);
+    if (g == id) chunks.insert(seq);
+  };
+  goal.id = dds::NewGoalId();
+  id = goal.id;
+  dds::ExplorationClient client({conn.domain, conn.service, "", conn.qos}, cb);
+  if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
+    std::cerr << "no service '" << conn.service << "' on domain " << conn.domain << "\n";
+    return 2;
+  }
+  client.SendGoal(goal);
+  std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' (client " << client.client_id()
+            << ")\n";
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::optional<dds::GoalStatusInfo> st;
+  bool cancel_sent = false;
+  while (true) {
+    st = client.WaitForEnd(id, 200ms);
+    if (st && dds::IsTerminal(st->state)) break;
+    if (g_interrupted && !cancel_sent) {
+      std::cerr << "\ninterrupted: canceling the goal\n";
+      client.Cancel(id);
+      cancel_sent = true;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      std::cerr << "\ntimeout waiting for the goal to end; canceling\n";
+      client.Cancel(id);
+      return 3;
+    }
+  }
+  bar.Done();
+  std::cout << "final state: " << dds::GoalStateName(st->state);
+  if (st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << ")";
+  std::cout << ": " << st->message << "\n";
+  if (st->state == dds::GoalState::kRejected) return 2;
+  auto result = client.WaitForResult(id, 30000ms);
+  if (!result) {
+    std::cerr << "no result received\n";
+    return 3;
+  }
+  cli::RunInfo info;
+  info.backend = result->backend;
+  info.scene = goal.scene_name;
+  info.service = conn.service;
+  info.local = local;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    info.chunks_received = static_cast<std::uint32_t>(chunks.size());
+    info.chunks_complete = chunks.size() == result->cloud_chunks &&
+                           (chunks.empty() || *chunks.rbegin() + 1 == result->cloud_chunks);
+  }
+  const auto files = cli::WriteOutputs(out_dir, *result, info);
+  std::cout << result->steps << " steps, " << result->contacts << " contacts, attractive " << result->attractive_remaining
+            << "/" << result->attractive_initial << ", reconfigurations " << result->reconfigurations_small << " small "
+            << result->reconfigurations_large << " large, " << result->wall_time_s << " s\n";
+  if (result->has_quality)
+    std::cout << "coverage(5 mm) " << result->coverage_5mm << ", mean error " << result->mean_error_mm
+              << " mm, chamfer " << result->chamfer_mm << " mm\n";
+  std::cout << "outputs written to " << std::filesystem::absolute(out_dir).string() << "/\n";
+  for (const auto& f : files) std::cout << "  " << f << "\n";
+  if (service) service->Stop();
+  return st->state == dds::GoalState::kSucceeded ? 0 : (st->state == dds::GoalState::kCanceled ? 4 : 3);
+}
+
+int Status(const Common& c, const std::string& goal_id) {
+  dds::GoalId id{};
+  if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
+  dds::ExplorationClient client({c.domain, c.service, "", c.qos});
+  if (!client.WaitForService(5000ms)) std::cerr << "warning: service '" << c.service << "' not seen\n";
+  auto st = client.GetStatus(id, 3000ms);
+  if (!st) {
+    std::cout << "unknown goal " << goal_id << " (never seen, or past its retention time)\n";
+    return 1;
+  }
+  std::cout << dds::ToString(id) << " " << dds::GoalStateName(st->state);
+  if (st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << ")";
+  std::cout << ": " << st->message << " [backend " << st->backend << ", client " << st->client_id << "]\n";
+  if (dds::IsTerminal(st->state) && st->state != dds::GoalState::kRejected)
+    if (auto r = client.WaitForResult(id, 5000ms))
+      std::cout << "result: " << r->steps << " steps, " << r->contacts << " contacts, " << r->cloud.size()
+                << " cloud points\n";
+  return 0;
+}
+
+int Cancel(const Common& c, const std::string& goal_id, bool all, const std::string& client_id) {
+  dds::ExplorationClient client({c.domain, c.service, client_id, c.qos});
+  if (!client.WaitForService(5000ms)) {
+    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
+    return 2;
+  }
+  if (all) {
+    client.CancelAll();
+    std::cout << "cancel requested for every goal of client " << client.client_id() << "\n";
+  } else {
+    dds::GoalId id{};
+    if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
+    client.Cancel(id);
+    auto st = client.WaitForEnd(id, 10000ms);
+    std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer") << "\n";
+  }
+  std::this_thread::sleep_for(300ms);  // let the reliable cancel reach the service
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tactex: tactile exploration client"};
+  app.require_subcommand(1);
+  Common c;
+  auto add_common = [&](CLI::App* s) {
+    s->add_option("--domain", c.domain, "DDS domain id")->check(CLI::Range(0, 232));
+    s->add_option("--service", c.service, "service name (default tactex)");
+    s->add_option("--qos", c.qos, "Fast DDS XML QoS profile file");
+  };
+
+  auto* explore = app.add_subcommand("explore", "send an exploration goal and write its outputs");
+  add_common(explore);
+  cli::ObjectArgs obj;
+  bool local = false, quiet_log = true;
+  std::string backend = "sim", config_file, out_dir;
+  int steps = 0;
+  double timeout_s = 3600;
+  std::vector<std::string> params;
+  explore->add_flag("--local", local, "run a service in this process");
+  explore->add_option("--backend", backend, "backend of the --local service (sim, stub)");
+  explore->add_option("--config", config_file, "service config of the --local service")->check(CLI::ExistingFile);
+  auto* scene_opt = explore->add_option("--scene", obj.scene, "shipped scene name (tactex scenes) or scene file");
+  auto* object_opt = explore->add_option("--object", obj.kind, "object kind")
+      ->check(CLI::IsMember({"sphere", "cylinder", "box", "capsule", "mesh"}));
+  scene_opt->excludes(object_opt);
+  explore->add_option("--radius", obj.radius, "[m]");
+  explore->add_option("--length", obj.length, "[m]");
+  explore->add_option("--size", obj.size, "box X,Y,Z [m]")->delimiter(',')->expected(3);
+  explore->add_option("--mesh", obj.mesh, "mesh file (OBJ)");
+  explore->add_option("--pose", obj.pose, "X,Y,Z,ROLL,PITCH,YAW [m, rad]")->delimiter(',')->expected(6);
+  explore->add_option("--steps", steps, "step budget (default: the service's)")->check(CLI::Range(1, 10000000));
+  explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE");
+  explore->add_option("--timeout", timeout_s, "give up after this many seconds");
+  explore->add_option("--out", out_dir, "output folder")->required();
+  bool verbose = false;
+  explore->add_flag("--verbose", verbose, "log the --local service");
+
+  auto* status = app.add_subcommand("status", "status (and result summary) of a goal");
+  add_common(status);
+  std::string goal_id;
+  status->add_option("goal_id", goal_id, "goal UUID")->required();
+
+  auto* cancel = app.add_subcommand("cancel", "cancel a goal, or every goal of a client");
+  add_common(cancel);
+  bool all = false;
+  std::string client_id;
+  cancel->add_option("goal_id", goal_id, "goal UUID");
+  cancel->add_flag("--all", all, "every goal of --client");
+  cancel->add_option("--client", client_id, "client id (as printed by explore)");
+
+  auto* list = app.add_subcommand("list", "services on the domain");
+  add_common(list);
+  auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
+  (void)quiet_log;
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*explore) {
+      if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
+      return Explore(c, obj, local, backend, config_file, steps, out_dir, params, timeout_s, verbose);
+    }
+    if (*status) return Status(c, goal_id);
+    if (*cancel) {
+      if (all && client_id.empty()) throw std::invalid_argument("--all needs --client ID");
+      if (!all && goal_id.empty()) throw std::invalid_argument("give a goal id or --all --client ID");
+      return Cancel(c, goal_id, all, client_id);
+    }
+    if (*list) {
+      for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos))
+        std::cout << s.name << "  backend " << s.backend << "  host " << s.host << " pid " << s.pid << "  running "
+                  << s.running << "/" << s.max_concurrent_goals << "  queued " << s.queued << "/" << s.max_queued_goals
+                  << "\n";
+      return 0;
+    }
+    if (*scenes) {
+      for (const auto& name : tactex::scenes::ListScenes()) {
+        const auto s = tactex::scenes::LoadScene(name);
+        std::cout << s.name << "  " << s.description << "\n";
+      }
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

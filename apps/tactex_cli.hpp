@@ -1,0 +1,37 @@
+#pragma once
+// Pieces of the tactex client CLI shared by its translation units.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tactex/dds/protocol.hpp"
+
+namespace tactex::cli {
+
+/// What `explore` was told about the object.
+struct ObjectArgs {
+  std::string scene;   ///< a shipped scene name or a scene file
+  std::string kind;    ///< sphere|cylinder|box|capsule|mesh
+  double radius = 0.05, length = 0.1;
+  std::vector<double> size;  ///< X,Y,Z [m]
+  std::string mesh;
+  std::vector<double> pose;  ///< X,Y,Z,ROLL,PITCH,YAW [m, rad]
+};
+
+/// Builds the goal (object, estimate, label); throws std::invalid_argument.
+dds::GoalSpec MakeGoal(const ObjectArgs& args);
+
+/// The counters of a run, for report.json.
+struct RunInfo {
+  std::string backend, scene, service;
+  bool local = false;
+  int attractive_initial = 0;
+  std::uint32_t chunks_received = 0;
+  bool chunks_complete = false;
+};
+
+/// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, report.json into
+/// dir (created). Returns the list of files written; throws on failure.
+std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalResult& r, const RunInfo& info);
+
+}  // namespace tactex::cli

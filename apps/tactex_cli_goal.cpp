@@ -1,0 +1,71 @@
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "tactex/exploration/object_estimate.hpp"
+#include "tactex/scenes/scene.hpp"
+#include "tactex_cli.hpp"
+
+namespace tactex::cli {
+namespace {
+
+// the client plays the camera for meshes: their bounding box in the object frame
+exploration::ObjectEstimate MeshEstimate(const hal::ObjectSpec& o) {
+  std::ifstream in(o.mesh_path);
+  if (!in) throw std::invalid_argument("--mesh: cannot read '" + o.mesh_path + "'");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    if (line.size() < 2 || line[0] != 'v' || line[1] != ' ') continue;
+    std::istringstream ss(line.substr(2));
+    Eigen::Vector3d v;
+    if (ss >> v.x() >> v.y() >> v.z()) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+      ++n;
+    }
+  }
+  if (n == 0) throw std::invalid_argument("--mesh: no vertices in '" + o.mesh_path + "' (OBJ expected)");
+  exploration::ObjectEstimate e;
+  e.center_W = o.X_WO * (0.5 * o.mesh_scale * (lo + hi));
+  e.orientation_W = Eigen::Quaterniond(o.X_WO.rotation());
+  e.extents = o.mesh_scale * (hi - lo);
+  return e;
+}
+
+}  // namespace
+
+dds::GoalSpec MakeGoal(const ObjectArgs& a) {
+  dds::GoalSpec g;
+  hal::ObjectSpec o;
+  if (!a.scene.empty()) {
+    const scenes::Scene s = scenes::LoadScene(a.scene);
+    o = s.object;
+    g.scene_name = s.name;
+  } else {
+    if (a.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
+    o.kind = hal::ParseObjectKind(a.kind);
+    o.radius = a.radius;
+    o.length = a.length;
+    if (!a.size.empty()) {
+      if (a.size.size() != 3) throw std::invalid_argument("--size needs X,Y,Z");
+      o.size = Eigen::Vector3d(a.size[0], a.size[1], a.size[2]);
+    }
+    o.mesh_path = a.mesh;
+    if (!a.pose.empty()) {
+      if (a.pose.size() != 6) throw std::invalid_argument("--pose needs X,Y,Z,ROLL,PITCH,YAW");
+      o.X_WO = hal::PoseFromXyzRpy({a.pose[0], a.pose[1], a.pose[2]}, {a.pose[3], a.pose[4], a.pose[5]});
+    } else {
+      // in front of the hand's home pose (the paper's "close placement")
+      o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+    }
+    g.scene_name = "object:" + a.kind;
+  }
+  o.Validate();
+  if (o.kind == hal::ObjectSpec::Kind::kMesh) g.estimate = MeshEstimate(o);
+  g.object = o;
+  return g;
+}
+
+}  // namespace tactex::cli

@@ -1,0 +1,69 @@
+// tactex-server: the DDS exploration service over one HAL backend.
+//   tactex-server --backend NAME --domain N [--config FILE] [--name NAME]
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <mutex>
+
+#include <CLI/CLI.hpp>
+
+#include "tactex/dds/exploration_service.hpp"
+
+namespace {
+
+void Log(const std::string& line) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%F %T", std::localtime(&t));
+  std::cerr << buf << " " << line << std::endl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tactex exploration service (Fast DDS)"};
+  std::string config_file, backend, name, backend_options;
+  int domain = -1, max_goals = 0;
+  app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
+  app.add_option("--backend", backend, "backend plugin: sim (default) or stub");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--name", name, "service name clients address (default tactex)");
+  app.add_option("--max-goals", max_goals, "goals running at once")->check(CLI::Range(1, 64));
+  app.add_option("--backend-options", backend_options, "backend options as YAML, e.g. '{time_scale: 0}'");
+  CLI11_PARSE(app, argc, argv);
+
+  // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    tactex::dds::ServiceConfig cfg;
+    if (!config_file.empty()) cfg = tactex::dds::LoadServiceConfig(config_file);
+    if (!backend.empty()) cfg.backend = backend;
+    if (domain >= 0) cfg.domain_id = domain;
+    if (!name.empty()) cfg.service_name = name;
+    if (max_goals > 0) cfg.max_concurrent_goals = max_goals;
+    if (!backend_options.empty()) cfg.backend_options_yaml = backend_options;
+    tactex::dds::ExplorationService service(cfg, Log);
+    service.Start();
+    int sig = 0;
+    sigwait(&signals, &sig);
+    Log(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ", shutting down");
+    service.Stop();
+    const auto st = service.stats();
+    Log("goals: " + std::to_string(st.goals_received) + " received, " + std::to_string(st.goals_accepted) +
+        " accepted, " + std::to_string(st.goals_rejected) + " rejected, " + std::to_string(st.goals_succeeded) +
+        " succeeded, " + std::to_string(st.goals_canceled) + " canceled, " + std::to_string(st.goals_aborted) +
+        " aborted; malformed samples dropped: " + std::to_string(st.malformed_samples));
+  } catch (const std::exception& e) {
+    Log(std::string("error: ") + e.what());
+    return 1;
+  }
+  return 0;
+}

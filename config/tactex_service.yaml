@@ -1,0 +1,17 @@
+# tactex-server configuration (all keys optional; command line wins).
+service_name: tactex          # clients address the service by this name
+domain_id: 0
+backend: sim                  # plugin: sim | stub
+backend_options: {}           # backend-specific (stub: {time_scale: 0} runs unpaced)
+max_concurrent_goals: 2       # goals running at once, each in its own backend instance
+max_queued_goals: 8           # beyond that: REJECTED queue_full
+default_steps: 2500           # paper V: 2500 steps of T = 0.04 s
+max_steps: 100000
+result_retention_s: 3600      # results kept for late joiners, from the goal's end
+max_retained_goals: 256
+max_attractive_sources: 20000
+max_object_extent: 2.0        # [m]
+control_period_s: 0.04        # T [s]
+evaluate_quality: true        # coverage / error against the simulation's ground truth
+# qos_profile_file: /usr/share/tactex/config/tactex_qos.xml
+# mesh_dirs: [/usr/share/tactex/models]

@@ -1,0 +1,33 @@
+# DDS edge of tactex: IDL <-> core conversion, goal server, client, QoS.
+# Fast DDS headers stay in the src/*.cpp files; the public headers are pure C++.
+add_library(tactex_dds SHARED
+  src/protocol.cpp
+  src/param_overrides.cpp
+  src/service_config.cpp
+  src/dds_participant.cpp
+  src/idl_conversion.cpp
+  src/goal_validation.cpp
+  src/goal_worker.cpp
+  src/exploration_service.cpp
+  src/exploration_client.cpp
+)
+add_library(tactex::dds ALIAS tactex_dds)
+set_target_properties(tactex_dds PROPERTIES OUTPUT_NAME tactex_dds EXPORT_NAME dds)
+target_include_directories(tactex_dds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(tactex_dds
+  PUBLIC tactex::exploration tactex::hal
+  PRIVATE tactex::idl yaml-cpp Threads::Threads)
+set(TACTEX_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/tactex/config)
+target_compile_definitions(tactex_dds PRIVATE
+  TACTEX_CONFIG_BUILD_DIR="${CMAKE_SOURCE_DIR}/config"
+  TACTEX_CONFIG_INSTALL_DIR="${TACTEX_CONFIG_INSTALL_DIR}"
+  TACTEX_MODEL_BUILD_DIR="${TACTEX_MODEL_BUILD_DIR}"
+  TACTEX_MODEL_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}")
+install(TARGETS tactex_dds EXPORT tactexTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_SOURCE_DIR}/config/tactex_qos.xml ${CMAKE_SOURCE_DIR}/config/tactex_service.yaml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/config)

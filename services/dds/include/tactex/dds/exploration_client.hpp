@@ -1,0 +1,69 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tactex/dds/protocol.hpp"
+
+namespace tactex::dds {
+
+struct ClientConfig {
+  int domain_id = 0;
+  std::string service_name = "tactex";  ///< the service addressed
+  std::string client_id;                ///< empty: a fresh UUID
+  std::string qos_profile_file;         ///< empty: the shipped profile
+};
+
+/// Callbacks run on DDS listener threads; keep them short. Exceptions are
+/// caught and dropped at the boundary.
+struct ClientCallbacks {
+  std::function<void(const GoalStatusInfo&)> on_status;
+  std::function<void(const GoalId&, const exploration::ProgressSample&, std::uint64_t stamp_ns)> on_progress;
+  /// seq counts 0, 1, 2 ... per goal; a gap means a chunk was missed.
+  std::function<void(const GoalId&, std::uint32_t seq, const std::vector<exploration::ContactPoint>&)> on_cloud;
+  std::function<void(const GoalId&, const exploration::ReconfigurationEvent&)> on_event;
+};
+
+/// A client of one named service. Thread-safe.
+class ExplorationClient {
+ public:
+  using Duration = std::chrono::milliseconds;
+  /// Throws std::runtime_error when the participant cannot be created.
+  explicit ExplorationClient(ClientConfig config, ClientCallbacks callbacks = {});
+  ~ExplorationClient();
+  ExplorationClient(const ExplorationClient&) = delete;
+  ExplorationClient& operator=(const ExplorationClient&) = delete;
+
+  const std::string& client_id() const;
+  /// True once the service announced itself and its goal reader matched ours.
+  bool WaitForService(Duration timeout);
+  /// Publishes the goal (id assigned if zero) and returns its id. The answer
+  /// (ACCEPTED or REJECTED) arrives as status.
+  GoalId SendGoal(GoalSpec goal);
+  /// Cancels one goal / every goal of this client.
+  void Cancel(const GoalId& id);
+  void CancelAll();
+  /// Latest status seen for the goal (waits up to timeout for a first one).
+  std::optional<GoalStatusInfo> GetStatus(const GoalId& id, Duration timeout);
+  /// Waits for a terminal status (REJECTED included).
+  std::optional<GoalStatusInfo> WaitForEnd(const GoalId& id, Duration timeout);
+  /// Waits for the result sample (not for REJECTED goals).
+  std::optional<GoalResult> WaitForResult(const GoalId& id, Duration timeout);
+  /// Samples the wrapped deserializers dropped.
+  std::uint64_t malformed_samples() const;
+
+  /// Services announced on a domain (waits `listen` for announcements).
+  static std::vector<ServiceDescription> ListServices(int domain_id, Duration listen,
+                                                      const std::string& qos_profile_file = {});
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tactex::dds

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tactex/exploration/types.hpp"
+#include "tactex/hal/object_spec.hpp"
+
+namespace tactex::dds {
+
+/// 16-byte UUID (RFC 4122 version 4) naming one goal.
+using GoalId = std::array<std::uint8_t, 16>;
+GoalId NewGoalId();
+std::string ToString(const GoalId& id);          ///< canonical 8-4-4-4-12 hex
+bool ParseGoalId(const std::string& s, GoalId* out);  ///< false if malformed
+
+/// Goal lifecycle, after ROS 2 actions (plus REJECTED as a state).
+enum class GoalState : std::uint8_t {
+  kAccepted = 0, kExecuting, kCanceling, kSucceeded, kCanceled, kAborted, kRejected,
+};
+const char* GoalStateName(GoalState s);
+bool IsTerminal(GoalState s);
+
+/// Why a goal was rejected or aborted.
+enum class ReasonCode : std::uint8_t {
+  kNone = 0,
+  kInvalidField,    ///< a field failed validation; the message names it
+  kUnsupported,     ///< this backend cannot do it (e.g. mesh on the stub)
+  kQueueFull,
+  kDuplicateGoalId,
+  kShutdown,        ///< the service stopped while the goal was alive
+  kBackendFault,    ///< the backend failed or the simulation became unstable
+};
+const char* ReasonCodeName(ReasonCode c);
+
+/// What a client asks for. Exactly the fields a client may set.
+struct GoalSpec {
+  GoalId id{};  ///< all zero: the client assigns a fresh UUID
+  /// Rough object estimate; without it the service derives one from `object`.
+  std::optional<exploration::ObjectEstimate> estimate;
+  /// Simulated scene object (simulation and stub backends build it).
+  std::optional<hal::ObjectSpec> object;
+  std::string scene_name;  ///< label carried into status/result
+  /// Overrides of ExplorationParams by dotted name, e.g. {"field.d_min", 0.02}.
+  std::vector<std::pair<std::string, double>> params;
+  int max_steps = 0;  ///< 0: the service's default
+};
+
+struct GoalStatusInfo {
+  GoalId id{};
+  std::string client_id;
+  GoalState state = GoalState::kAccepted;
+  ReasonCode code = ReasonCode::kNone;
+  std::string message;
+  std::uint32_t revision = 0;
+  int queue_position = -1;
+  std::string backend;
+};
+
+/// Everything the service reports at the end of a goal.
+struct GoalResult {
+  GoalId id{};
+  GoalState state = GoalState::kAborted;
+  ReasonCode code = ReasonCode::kNone;
+  std::string message;
+  exploration::TerminationReason termination = exploration::TerminationReason::kNone;
+  std::string backend, scene_name;
+  int steps = 0;
+  double sim_time_s = 0.0, wall_time_s = 0.0;
+  int contacts = 0;
+  int attractive_initial = 0, attractive_remaining = 0;
+  int reconfigurations_small = 0, reconfigurations_large = 0;
+  std::uint32_t cloud_chunks = 0;
+  bool has_quality = false;  ///< ground truth existed (simulation)
+  double coverage_5mm = 0.0, mean_error_mm = 0.0, max_error_mm = 0.0, chamfer_mm = 0.0;
+  double loop_step_mean_us = 0.0, loop_step_max_us = 0.0;  ///< control-loop wall time per step
+  std::uint32_t dropped_samples = 0;
+  std::vector<exploration::ContactPoint> cloud;
+  std::vector<exploration::ProgressSample> history;  ///< one per step
+  std::vector<exploration::ReconfigurationEvent> events;
+};
+
+/// A service seen on the domain.
+struct ServiceDescription {
+  std::string name, backend, host;
+  int pid = 0;
+  int max_concurrent_goals = 0, max_queued_goals = 0, running = 0, queued = 0;
+};
+
+}  // namespace tactex::dds

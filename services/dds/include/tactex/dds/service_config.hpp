@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tactex::dds {
+
+/// Configuration of one ExplorationService, from YAML and the command line.
+struct ServiceConfig {
+  std::string service_name = "tactex";  ///< clients address the service by it
+  int domain_id = 0;                    ///< DDS domain, 0..232
+  std::string backend = "sim";          ///< plugin name
+  std::string backend_options_yaml;     ///< passed to the backend verbatim
+  std::vector<std::string> plugin_paths;  ///< extra plugin search paths
+  std::string urdf_path;                ///< hand model; empty: the shipped model
+  std::string qos_profile_file;         ///< Fast DDS XML; empty: the shipped profile
+  std::vector<std::string> mesh_dirs;   ///< meshes must lie here; empty: models/
+  int max_concurrent_goals = 2;         ///< goals running at once, 1..64
+  int max_queued_goals = 8;             ///< waiting goals beyond those, 0..1024
+  int default_steps = 2500;             ///< step budget when a goal names none
+  int max_steps = 100000;               ///< largest step budget accepted
+  double result_retention_s = 3600.0;   ///< results kept after a goal ends [s], >= 1
+  int max_retained_goals = 256;         ///< ended goals kept for late joiners
+  int max_attractive_sources = 20000;   ///< grid size limit (memory)
+  double max_object_extent = 2.0;       ///< largest estimate/scene extent [m]
+  double control_period_s = 0.04;       ///< T [s]
+  bool evaluate_quality = true;         ///< compute coverage etc. when ground truth exists
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void Validate() const;
+};
+
+/// Parses a YAML service config (keys as the fields above); unknown keys
+/// throw std::invalid_argument. Fields missing from the file keep `base`.
+ServiceConfig LoadServiceConfig(const std::string& path, ServiceConfig base = {});
+ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig base = {});
+
+/// The shipped files (source tree during development, install tree after).
+std::string DefaultQosProfileFile();
+std::string DefaultUrdfFile();
+std::string DefaultModelDir();
+
+}  // namespace tactex::dds

@@ -1,0 +1,126 @@
+#pragma once
+// Private: the only header that pulls Fast DDS in. Owns one participant, its
+// publisher/subscriber, the registered (wrapped) types and topics.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "tactex_msgsPubSubTypes.h"
+
+namespace tactex::dds::detail {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+/// fastddsgen 2.3's deserialize lets every exception but NotEnoughMemory
+/// escape into take(); this wrapper drops and counts malformed samples.
+template <class PubSubType>
+class SafePubSubType final : public PubSubType {
+ public:
+  explicit SafePubSubType(std::atomic<std::uint64_t>* dropped) : dropped_(dropped) {}
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      if (PubSubType::deserialize(payload, data)) return true;
+    } catch (...) {
+    }
+    dropped_->fetch_add(1);
+    return false;
+  }
+
+ private:
+  std::atomic<std::uint64_t>* dropped_;
+};
+
+/// Calls `fn` whenever data arrives; never throws into Fast DDS.
+class NotifyListener final : public fdds::DataReaderListener {
+ public:
+  explicit NotifyListener(std::function<void(fdds::DataReader*)> fn) : fn_(std::move(fn)) {}
+  void on_data_available(fdds::DataReader* r) override {
+    try {
+      fn_(r);
+    } catch (...) {
+    }
+  }
+
+ private:
+  std::function<void(fdds::DataReader*)> fn_;
+};
+
+/// Topic names: every service has its own set, so several share a domain.
+std::string TopicName(const std::string& service, const char* leaf);
+inline constexpr const char* kServicesTopic = "tactex/services";
+
+/// Loads the XML profile file once per process (idempotent, thread-safe);
+/// throws std::runtime_error if it cannot be parsed.
+void LoadQosProfiles(const std::string& path);
+
+class Participant {
+ public:
+  /// Throws std::runtime_error on failure.
+  Participant(int domain_id, const std::string& qos_file, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  /// Creates a writer/reader on the named topic of type T with an XML profile;
+  /// `tune` may adjust the QoS (resource limits from the config). Throws.
+  template <class PubSubType>
+  fdds::DataWriter* Writer(const std::string& topic, const std::string& profile,
+                           const std::function<void(fdds::DataWriterQos&)>& tune = {}) {
+    return MakeWriter(TopicFor<PubSubType>(topic), profile, tune);
+  }
+  template <class PubSubType>
+  fdds::DataReader* Reader(const std::string& topic, const std::string& profile,
+                           fdds::DataReaderListener* listener,
+                           const std::function<void(fdds::DataReaderQos&)>& tune = {}) {
+    return MakeReader(TopicFor<PubSubType>(topic), profile, listener, tune);
+  }
+  std::uint64_t malformed() const { return malformed_.load(); }
+
+ private:
+  template <class PubSubType>
+  fdds::Topic* TopicFor(const std::string& topic) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fdds::TypeSupport ts(new SafePubSubType<PubSubType>(&malformed_));
+    const std::string type = ts.get_type_name();
+    if (!types_.count(type)) {
+      if (ts.register_type(participant_) != ReturnOk()) throw std::runtime_error("register_type " + type);
+      types_[type] = ts;
+    }
+    return MakeTopic(topic, type);
+  }
+  static ReturnCode_t ReturnOk();
+  fdds::Topic* MakeTopic(const std::string& topic, const std::string& type);
+  fdds::DataWriter* MakeWriter(fdds::Topic* t, const std::string& profile,
+                               const std::function<void(fdds::DataWriterQos&)>& tune);
+  fdds::DataReader* MakeReader(fdds::Topic* t, const std::string& profile, fdds::DataReaderListener* l,
+                               const std::function<void(fdds::DataReaderQos&)>& tune);
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::TypeSupport> types_;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::atomic<std::uint64_t> malformed_{0};
+};
+
+/// Matched counts, for waits.
+int MatchedReaders(fdds::DataWriter* w);
+int MatchedWriters(fdds::DataReader* r);
+
+}  // namespace tactex::dds::detail

@@ -1,0 +1,267 @@
+#include "tactex/dds/exploration_client.hpp"
+
+#include <condition_variable>
+#include <list>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "dds_participant.hpp"
+#include "idl_conversion.hpp"
+#include "tactex/dds/service_config.hpp"
+
+namespace tactex::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+class ExplorationClient::Impl {
+ public:
+  Impl(ClientConfig config, ClientCallbacks callbacks);
+  ~Impl() { part_.reset(); }
+
+  ClientConfig config_;
+  ClientCallbacks cb_;
+  std::unique_ptr<detail::Participant> part_;
+  fdds::DataWriter *goal_w_ = nullptr, *cancel_w_ = nullptr;
+  fdds::DataReader *status_r_ = nullptr, *progress_r_ = nullptr, *cloud_r_ = nullptr, *event_r_ = nullptr,
+                   *result_r_ = nullptr, *service_r_ = nullptr;
+  std::vector<std::unique_ptr<detail::NotifyListener>> listeners_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::set<GoalId> sent_;
+  std::map<GoalId, GoalStatusInfo> status_;
+  std::map<GoalId, GoalResult> results_;
+  std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
+  bool service_seen_ = false;
+
+  void OnStatus(fdds::DataReader* r);
+  void OnProgress(fdds::DataReader* r);
+  void OnCloud(fdds::DataReader* r);
+  void OnEvent(fdds::DataReader* r);
+  void OnResult(fdds::DataReader* r);
+  void OnService(fdds::DataReader* r);
+  template <class T>
+  fdds::DataReaderListener* Listen(void (Impl::*fn)(fdds::DataReader*)) {
+    listeners_.push_back(std::make_unique<detail::NotifyListener>([this, fn](fdds::DataReader* r) { (this->*fn)(r); }));
+    return listeners_.back().get();
+  }
+};
+
+ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
+    : config_(std::move(config)), cb_(std::move(callbacks)) {
+  using detail::TopicName;
+  if (config_.client_id.empty()) config_.client_id = ToString(NewGoalId());
+  if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
+  const std::string& s = config_.service_name;
+  part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
+                                                "tactex-client-" + config_.client_id.substr(0, 8));
+  goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer");
+  cancel_w_ = part_->Writer<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_writer");
+  status_r_ = part_->Reader<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_reader",
+                                                       Listen<msg::GoalStatus>(&Impl::OnStatus));
+  progress_r_ = part_->Reader<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_reader",
+                                                       Listen<msg::Progress>(&Impl::OnProgress));
+  cloud_r_ = part_->Reader<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_reader",
+                                                      Listen<msg::CloudChunk>(&Impl::OnCloud));
+  event_r_ = part_->Reader<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_reader",
+                                                                Listen<msg::ReconfigurationEvent>(&Impl::OnEvent));
+  result_r_ = part_->Reader<msg::ResultPubSubType>(TopicName(s, "result"), "result_reader",
+                                                   Listen<msg::Result>(&Impl::OnResult));
+  service_r_ = part_->Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader",
+                                                         Listen<msg::ServiceInfo>(&Impl::OnService));
+}
+
+void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
+  msg::GoalStatus m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data) continue;
+    GoalStatusInfo s = detail::FromIdl(m);
+    if (static_cast<int>(s.state) > static_cast<int>(GoalState::kRejected)) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // a duplicate-id rejection addressed to another client is not ours
+      if (sent_.count(s.id) && s.client_id != config_.client_id) continue;
+      auto it = status_.find(s.id);
+      if (it != status_.end()) {
+        if (IsTerminal(it->second.state) && it->second.client_id == s.client_id) continue;
+        if (it->second.client_id == s.client_id && s.revision <= it->second.revision) continue;
+      }
+      status_[s.id] = s;
+    }
+    cv_.notify_all();
+    if (cb_.on_status) cb_.on_status(s);
+  }
+}
+
+void ExplorationClient::Impl::OnProgress(fdds::DataReader* r) {
+  msg::Progress m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data) continue;
+    if (cb_.on_progress) cb_.on_progress(m.goal_id(), detail::FromIdl(m), m.stamp_ns());
+  }
+}
+
+void ExplorationClient::Impl::OnCloud(fdds::DataReader* r) {
+  msg::CloudChunk m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data || !cb_.on_cloud) continue;
+    std::vector<exploration::ContactPoint> pts;
+    pts.reserve(m.points().size());
+    for (const auto& p : m.points()) pts.push_back(detail::FromIdl(p));
+    cb_.on_cloud(m.goal_id(), m.seq(), pts);
+  }
+}
+
+void ExplorationClient::Impl::OnEvent(fdds::DataReader* r) {
+  msg::ReconfigurationEvent m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data) continue;
+    if (cb_.on_event) cb_.on_event(m.goal_id(), detail::FromIdl(m));
+  }
+}
+
+void ExplorationClient::Impl::OnResult(fdds::DataReader* r) {
+  msg::Result m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data) continue;
+    GoalResult res = detail::FromIdl(m);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (sent_.count(res.id) && m.client_id().to_string() != config_.client_id) continue;
+      if (!sent_.count(res.id)) {
+        foreign_results_.push_back(res.id);
+        if (foreign_results_.size() > 32) {
+          results_.erase(foreign_results_.front());
+          foreign_results_.pop_front();
+        }
+      }
+      results_[res.id] = std::move(res);
+    }
+    cv_.notify_all();
+  }
+}
+
+void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
+  msg::ServiceInfo m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (!info.valid_data || m.name().to_string() != config_.service_name) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      service_seen_ = true;
+    }
+    cv_.notify_all();
+  }
+}
+
+ExplorationClient::ExplorationClient(ClientConfig config, ClientCallbacks callbacks)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(callbacks))) {}
+ExplorationClient::~ExplorationClient() = default;
+
+const std::string& ExplorationClient::client_id() const { return impl_->config_.client_id; }
+
+bool ExplorationClient::WaitForService(Duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    bool seen;
+    {
+      std::lock_guard<std::mutex> lock(impl_->mutex_);
+      seen = impl_->service_seen_;
+    }
+    if (seen && detail::MatchedReaders(impl_->goal_w_) > 0 && detail::MatchedReaders(impl_->cancel_w_) > 0 &&
+        detail::MatchedWriters(impl_->status_r_) > 0 && detail::MatchedWriters(impl_->result_r_) > 0)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+GoalId ExplorationClient::SendGoal(GoalSpec goal) {
+  bool zero = true;
+  for (auto b : goal.id) zero &= (b == 0);
+  if (zero) goal.id = NewGoalId();
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex_);
+    impl_->sent_.insert(goal.id);
+  }
+  msg::GoalRequest m = detail::ToIdl(goal, impl_->config_.service_name, impl_->config_.client_id);
+  if (impl_->goal_w_->write(&m) != true) throw std::runtime_error("goal write failed");
+  return goal.id;
+}
+
+void ExplorationClient::Cancel(const GoalId& id) {
+  msg::CancelRequest m;
+  m.goal_id(id);
+  m.service(impl_->config_.service_name);
+  m.client_id(impl_->config_.client_id);
+  m.all_of_client(false);
+  impl_->cancel_w_->write(&m);
+}
+
+void ExplorationClient::CancelAll() {
+  msg::CancelRequest m;
+  m.service(impl_->config_.service_name);
+  m.client_id(impl_->config_.client_id);
+  m.all_of_client(true);
+  impl_->cancel_w_->write(&m);
+}
+
+std::optional<GoalStatusInfo> ExplorationClient::GetStatus(const GoalId& id, Duration timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex_);
+  impl_->cv_.wait_for(lock, timeout, [&] { return impl_->status_.count(id) > 0; });
+  auto it = impl_->status_.find(id);
+  if (it == impl_->status_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<GoalStatusInfo> ExplorationClient::WaitForEnd(const GoalId& id, Duration timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex_);
+  impl_->cv_.wait_for(lock, timeout, [&] {
+    auto it = impl_->status_.find(id);
+    return it != impl_->status_.end() && IsTerminal(it->second.state);
+  });
+  auto it = impl_->status_.find(id);
+  if (it == impl_->status_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<GoalResult> ExplorationClient::WaitForResult(const GoalId& id, Duration timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex_);
+  impl_->cv_.wait_for(lock, timeout, [&] { return impl_->results_.count(id) > 0; });
+  auto it = impl_->results_.find(id);
+  if (it == impl_->results_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::uint64_t ExplorationClient::malformed_samples() const { return impl_->part_->malformed(); }
+
+std::vector<ServiceDescription> ExplorationClient::ListServices(int domain_id, Duration listen,
+                                                                const std::string& qos_profile_file) {
+  detail::Participant part(domain_id, qos_profile_file.empty() ? DefaultQosProfileFile() : qos_profile_file,
+                           "tactex-list");
+  fdds::DataReader* r = part.Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader", nullptr);
+  std::this_thread::sleep_for(listen);
+  std::map<std::string, ServiceDescription> found;
+  msg::ServiceInfo m;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
+    if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) found[m.name().to_string()] = detail::FromIdl(m);
+    else if (!info.valid_data) {
+      // a disposal: the service stopped
+      for (auto it = found.begin(); it != found.end(); ++it)
+        if (it->second.name == m.name().to_string()) { found.erase(it); break; }
+    }
+  }
+  std::vector<ServiceDescription> out;
+  for (auto& [name, d] : found) out.push_back(d);
+  return out;
+}
+
+}  // namespace tactex::dds

@@ -1,0 +1,652 @@
+// The goal server: dispatcher thread (takes and validates requests, queues,
+// starts workers, cancels, retention), publisher thread (drains the goal
+// outboxes into DataWriters), one worker thread per running goal.
+#include "tactex/dds/exploration_service.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <map>
+
+#include "dds_participant.hpp"
+#include "goal_validation.hpp"
+#include "idl_conversion.hpp"
+#include "service_state.hpp"
+#include "tactex/hal/hardware_handle.hpp"
+
+namespace tactex::dds {
+
+using detail::GoalRecord;
+using RecordPtr = std::shared_ptr<GoalRecord>;
+using Clock = std::chrono::steady_clock;
+namespace fdds = eprosima::fastdds::dds;
+
+class ExplorationService::Impl {
+ public:
+  Impl(ServiceConfig config, LogFn log);
+  ~Impl() { Stop(); }
+  void Start();
+  void Stop();
+
+  ServiceConfig config_;
+  LogFn log_;
+  std::atomic<bool> running_{false};
+  mutable std::mutex stats_mutex_;
+  ServiceStats stats_;
+
+ private:
+  void Log(const std::string& s) const {
+    if (log_) log_("[" + config_.service_name + "] " + s);
+  }
+  void ProbeBackend();
+  void CreateEndpoints();
+  // dispatcher
+  void DispatchLoop();
+  void TakeGoals();
+  void TakeCancels();
+  void HandleGoal(const msg::GoalRequest& m);
+  void CancelRecord(const RecordPtr& rec, bool during_shutdown);
+  void StartWorker(const RecordPtr& rec);
+  void ReapAndStart();
+  void SweepRetention();
+  void Announce();
+  // publisher
+  void PublishLoop();
+  bool Drain(const RecordPtr& rec);
+  void PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg, int queue_pos = -1);
+  void PublishReject(const GoalId& id, const std::string& client, ReasonCode code, const std::string& msg);
+  void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
+  void WriteResult(const RecordPtr& rec, const GoalResult& r);
+  void MarkEnded(const RecordPtr& rec);
+  void NotifyPublisher();
+  void NotifyDispatcher();
+
+  std::shared_ptr<const hal::HandDescription> hand_;
+  hal::PluginLoader loader_;
+  detail::GoalLimits limits_;
+  std::unique_ptr<detail::Participant> part_;
+  fdds::DataWriter *status_w_ = nullptr, *progress_w_ = nullptr, *cloud_w_ = nullptr, *event_w_ = nullptr,
+                   *result_w_ = nullptr, *service_w_ = nullptr;
+  fdds::DataReader *goal_r_ = nullptr, *cancel_r_ = nullptr;
+  std::unique_ptr<detail::NotifyListener> listener_;
+
+  std::mutex mutex_;  // records_, queue_, ended_, counters
+  std::condition_variable dispatch_cv_;
+  bool dispatch_pending_ = false;
+  std::map<GoalId, RecordPtr> records_;
+  std::deque<RecordPtr> queue_;
+  std::deque<RecordPtr> ended_;
+  std::vector<RecordPtr> active_;  // started, result not yet published
+  int running_goals_ = 0;
+  std::atomic<bool> stop_dispatch_{false};
+  std::thread dispatcher_;
+
+  std::mutex publish_mutex_;
+  std::condition_variable publish_cv_;
+  bool publish_pending_ = false;
+  bool stop_publish_ = false;
+  std::thread publisher_;
+
+  std::mutex status_mutex_;  // status writes are ordered per goal
+  msg::Result result_sample_;  // reused: the full cloud is large
+  std::string host_;
+};
+
+ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
+    loader_(config_.plugin_paths) {
+  config_.Validate();
+  if (config_.urdf_path.empty()) config_.urdf_path = DefaultUrdfFile();
+  if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
+  if (config_.mesh_dirs.empty()) config_.mesh_dirs = {DefaultModelDir()};
+  hand_ = hal::HandDescription::FromUrdfFile(config_.urdf_path);
+  limits_.config = &config_;
+  for (const std::string& d : config_.mesh_dirs) {
+    std::error_code ec;
+    const auto c = std::filesystem::weakly_canonical(d, ec);
+    if (!ec) limits_.mesh_dirs.push_back(c.string());
+  }
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  host_ = host;
+}
+
+// which object kinds the backend builds: configure a throwaway instance per kind
+void ExplorationService::Impl::ProbeBackend() {
+  limits_.supported_kinds.clear();
+  for (int k = 0; k <= 4; ++k) {
+    hal::HardwareHandle hw(loader_.Load(config_.backend));
+    hal::BackendConfig cfg;
+    cfg.hand = hand_;
+    hal::ObjectSpec o;
+    o.kind = static_cast<hal::ObjectSpec::Kind>(k);
+    o.X_WO.translation() = Eigen::Vector3d(2.0, 2.0, 2.0);
+    if (o.kind == hal::ObjectSpec::Kind::kMesh) o.mesh_path = "/nonexistent/probe.obj";
+    cfg.object = o;
+    cfg.control_period_s = config_.control_period_s;
+    cfg.options_yaml = config_.backend_options_yaml;
+    const hal::Status st = hw.Configure(cfg);
+    if (st.code() != hal::Status::Code::kUnsupported) limits_.supported_kinds.push_back(o.kind);
+    if (st.ok()) hw.Deactivate();
+    if (!st.ok() && st.code() != hal::Status::Code::kUnsupported && o.kind == hal::ObjectSpec::Kind::kSphere)
+      throw std::runtime_error("backend '" + config_.backend + "' rejects its configuration: " + st.ToString());
+  }
+}
+
+void ExplorationService::Impl::CreateEndpoints() {
+  using detail::TopicName;
+  const std::string& s = config_.service_name;
+  part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file, "tactex-service-" + s);
+  // histories sized from the validated limits (a full KEEP_LAST history never blocks write())
+  const int keep = config_.max_retained_goals + config_.max_concurrent_goals + config_.max_queued_goals + 64;
+  auto keyed = [keep](fdds::DataWriterQos& q) {
+    q.resource_limits().max_instances = keep;
+    q.resource_limits().max_samples_per_instance = 1;
+    q.resource_limits().max_samples = keep;
+  };
+  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", keyed);
+  result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyed);
+  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer");
+  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer");
+  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer");
+  service_w_ = part_->Writer<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_writer");
+  listener_ = std::make_unique<detail::NotifyListener>([this](fdds::DataReader*) { NotifyDispatcher(); });
+  goal_r_ = part_->Reader<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_reader", listener_.get());
+  cancel_r_ = part_->Reader<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_reader", listener_.get());
+}
+
+void ExplorationService::Impl::Start() {
+  if (running_) return;
+  ProbeBackend();
+  std::string kinds;
+  for (auto k : limits_.supported_kinds) kinds += std::string(kinds.empty() ? "" : ", ") + hal::ObjectKindName(k);
+  CreateEndpoints();
+  stop_dispatch_ = false;
+  stop_publish_ = false;
+  running_ = true;
+  publisher_ = std::thread([this] { PublishLoop(); });
+  dispatcher_ = std::thread([this] { DispatchLoop(); });
+  Announce();
+  Log("serving on domain " + std::to_string(config_.domain_id) + " with backend '" + config_.backend +
+      "' (objects: " + kinds + "), up to " + std::to_string(config_.max_concurrent_goals) + " goals at once, " +
+      std::to_string(config_.max_queued_goals) + " queued");
+}
+
+void ExplorationService::Impl::Stop() {
+  if (!running_.exchange(false)) return;
+  stop_dispatch_ = true;
+  NotifyDispatcher();
+  if (dispatcher_.joinable()) dispatcher_.join();
+  std::vector<RecordPtr> workers;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& rec : queue_) EndWithoutRun(rec, GoalState::kAborted, ReasonCode::kShutdown, "service shut down before the goal started");
+    queue_.clear();
+    for (auto& [id, rec] : records_)
+      if (rec->worker && !rec->worker_joined) workers.push_back(rec);
+  }
+  for (auto& rec : workers) {
+    rec->worker->Abort(ReasonCode::kShutdown, "service shut down while the goal was running");
+    rec->thread.join();
+    rec->worker_joined = true;
+  }
+  {
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    stop_publish_ = true;
+    publish_pending_ = true;
+  }
+  publish_cv_.notify_one();
+  if (publisher_.joinable()) publisher_.join();
+  // flush: give reliable readers the final statuses and results
+  const eprosima::fastrtps::Duration_t flush(3, 0);
+  status_w_->wait_for_acknowledgments(flush);
+  result_w_->wait_for_acknowledgments(flush);
+  msg::ServiceInfo info;
+  info.name(config_.service_name);
+  service_w_->dispose(&info, fdds::HANDLE_NIL);
+  service_w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.malformed_samples = part_->malformed();
+  }
+  part_.reset();
+  Log("stopped");
+}
+
+void ExplorationService::Impl::NotifyDispatcher() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dispatch_pending_ = true;
+  }
+  dispatch_cv_.notify_one();
+}
+
+void ExplorationService::Impl::NotifyPublisher() {
+  {
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    publish_pending_ = true;
+  }
+  publish_cv_.notify_one();
+}
+
+void ExplorationService::Impl::DispatchLoop() {
+  while (!stop_dispatch_) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      dispatch_cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return dispatch_pending_; });
+      dispatch_pending_ = false;
+    }
+    if (stop_dispatch_) break;
+    TakeGoals();
+    TakeCancels();
+    ReapAndStart();
+    SweepRetention();
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      stats_.malformed_samples = part_->malformed();
+    }
+  }
+}
+
+void ExplorationService::Impl::TakeGoals() {
+  msg::GoalRequest m;
+  fdds::SampleInfo info;
+  while (true) {
+    const auto rc = goal_r_->take_next_sample(&m, &info);
+    if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
+    if (rc != detail::ReturnCode_t::RETCODE_OK) continue;  // dropped by the wrapped deserializer
+    if (!info.valid_data) continue;
+    HandleGoal(m);
+  }
+}
+
+void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.goals_received;
+  }
+  if (m.service().to_string() != config_.service_name) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.ignored_samples;
+    return;
+  }
+  const std::string client = detail::PrintableId(m.client_id().to_string(), false) ? m.client_id().to_string() : std::string("unknown");
+  auto reject = [&](ReasonCode code, const std::string& why) {
+    PublishReject(m.goal_id(), client, code, why);
+    Log("goal " + ToString(m.goal_id()) + " from " + client + " REJECTED (" + ReasonCodeName(code) + "): " + why);
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.goals_rejected;
+  };
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = records_.find(m.goal_id());
+    if (it != records_.end()) {
+      if (it->second->client_id == client) {  // a re-delivery: the original answer stands
+        std::lock_guard<std::mutex> slock(stats_mutex_);
+        ++stats_.ignored_samples;
+        return;
+      }
+    }
+    if (it != records_.end()) {
+      reject(ReasonCode::kDuplicateGoalId, "goal_id: already used by another client");
+      return;
+    }
+  }
+  detail::ValidGoal goal;
+  if (auto why = detail::ValidateGoal(m, limits_, &goal)) {
+    auto rec = std::make_shared<GoalRecord>();
+    rec->id = m.goal_id();
+    rec->client_id = client;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      records_[rec->id] = rec;
+    }
+    PublishStatus(rec, GoalState::kRejected, why->code, why->message);
+    Log("goal " + ToString(m.goal_id()) + " from " + client + " REJECTED (" + ReasonCodeName(why->code) +
+        "): " + why->message);
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.goals_rejected;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    MarkEnded(rec);
+    return;
+  }
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = goal.spec.id;
+  rec->client_id = goal.client_id;
+  rec->scene_name = goal.spec.scene_name;
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool slot = running_goals_ < config_.max_concurrent_goals && queue_.empty();
+  if (!slot && static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
+    lock.unlock();
+    reject(ReasonCode::kQueueFull, "queue full: " + std::to_string(config_.max_concurrent_goals) + " running, " +
+                                       std::to_string(queue_.size()) + " queued");
+    return;
+  }
+  rec->goal = std::move(goal);
+  records_[rec->id] = rec;
+  {
+    std::lock_guard<std::mutex> slock(stats_mutex_);
+    ++stats_.goals_accepted;
+  }
+  // ACCEPTED is written before the worker exists: nothing can overtake it
+  PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, slot ? "starting" : "queued",
+                slot ? -1 : static_cast<int>(queue_.size()));
+  Log("goal " + ToString(rec->id) + " from " + rec->client_id + " ACCEPTED" +
+      (rec->scene_name.empty() ? "" : " (scene " + rec->scene_name + ")") +
+      ", budget " + std::to_string(rec->goal->params.termination.max_steps) + " steps" + (slot ? "" : ", queued"));
+  if (slot) StartWorker(rec);
+  else queue_.push_back(rec);
+  lock.unlock();
+  Announce();
+}
+
+// under mutex_
+void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
+  detail::WorkerEnv env;
+  env.hand = hand_;
+  env.loader = &loader_;
+  env.backend = config_.backend;
+  env.backend_options_yaml = config_.backend_options_yaml;
+  env.control_period_s = config_.control_period_s;
+  env.evaluate_quality = config_.evaluate_quality;
+  rec->box = std::make_shared<detail::GoalOutbox>();
+  rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
+                                                      [this] { NotifyPublisher(); });
+  rec->goal.reset();
+  ++running_goals_;
+  active_.push_back(rec);
+  rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
+}
+
+void ExplorationService::Impl::TakeCancels() {
+  msg::CancelRequest m;
+  fdds::SampleInfo info;
+  while (true) {
+    const auto rc = cancel_r_->take_next_sample(&m, &info);
+    if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
+    if (rc != detail::ReturnCode_t::RETCODE_OK || !info.valid_data) continue;
+    if (m.service().to_string() != config_.service_name || !detail::ValidCancel(m)) {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++stats_.ignored_samples;
+      continue;
+    }
+    std::vector<RecordPtr> targets;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (m.all_of_client()) {
+        for (auto& [id, rec] : records_)
+          if (rec->client_id == m.client_id().to_string() && !rec->ended) targets.push_back(rec);
+      } else {
+        auto it = records_.find(m.goal_id());
+        if (it != records_.end() && !it->second->ended) targets.push_back(it->second);
+      }
+    }
+    for (auto& rec : targets) CancelRecord(rec, false);
+  }
+}
+
+void ExplorationService::Impl::CancelRecord(const RecordPtr& rec, bool) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto q = std::find(queue_.begin(), queue_.end(), rec);
+  if (q != queue_.end()) {
+    queue_.erase(q);
+    EndWithoutRun(rec, GoalState::kCanceled, ReasonCode::kNone, "canceled by the client before it started");
+    Log("goal " + ToString(rec->id) + " CANCELED while queued");
+    return;
+  }
+  if (!rec->worker || rec->ended) return;
+  lock.unlock();
+  PublishStatus(rec, GoalState::kCanceling, ReasonCode::kNone, "cancel requested");
+  rec->worker->Cancel();
+  Log("goal " + ToString(rec->id) + " CANCELING");
+}
+
+void ExplorationService::Impl::ReapAndStart() {
+  bool changed = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [id, rec] : records_) {
+      if (rec->worker && !rec->worker_joined && rec->result_published) {
+        rec->thread.join();
+        rec->worker_joined = true;
+        --running_goals_;
+        changed = true;
+      }
+    }
+    while (running_goals_ < config_.max_concurrent_goals && !queue_.empty()) {
+      RecordPtr rec = queue_.front();
+      queue_.pop_front();
+      StartWorker(rec);
+      changed = true;
+    }
+  }
+  if (changed) Announce();
+}
+
+// ended records leave the histories after the retention time (or when too many)
+void ExplorationService::Impl::SweepRetention() {
+  const auto now = Clock::now();
+  const auto keep = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.result_retention_s));
+  std::lock_guard<std::mutex> lock(mutex_);
+  while (!ended_.empty() &&
+         (ended_.front()->ended_at + keep < now || static_cast<int>(ended_.size()) > config_.max_retained_goals)) {
+    RecordPtr rec = ended_.front();
+    if (rec->worker && !rec->worker_joined) break;
+    ended_.pop_front();
+    msg::GoalStatus s;
+    s.goal_id(rec->id);
+    s.client_id(rec->client_id);
+    status_w_->dispose(&s, fdds::HANDLE_NIL);
+    status_w_->unregister_instance(&s, fdds::HANDLE_NIL);
+    msg::Result r;
+    r.goal_id(rec->id);
+    r.client_id(rec->client_id);
+    result_w_->unregister_instance(&r, fdds::HANDLE_NIL);
+    msg::CloudChunk c;
+    c.goal_id(rec->id);
+    cloud_w_->unregister_instance(&c, fdds::HANDLE_NIL);
+    msg::ReconfigurationEvent e;
+    e.goal_id(rec->id);
+    event_w_->unregister_instance(&e, fdds::HANDLE_NIL);
+    auto it = records_.find(rec->id);
+    if (it != records_.end() && it->second == rec) records_.erase(it);
+  }
+}
+
+void ExplorationService::Impl::Announce() {
+  ServiceDescription d;
+  d.name = config_.service_name;
+  d.backend = config_.backend;
+  d.host = host_;
+  d.pid = static_cast<int>(getpid());
+  d.max_concurrent_goals = config_.max_concurrent_goals;
+  d.max_queued_goals = config_.max_queued_goals;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    d.running = running_goals_;
+    d.queued = static_cast<int>(queue_.size());
+  }
+  msg::ServiceInfo info = detail::ToIdl(d);
+  service_w_->write(&info);
+}
+
+void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code,
+                                             const std::string& text, int queue_pos) {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  GoalStatusInfo& st = rec->status;
+  // never after an end state, never backwards (ACCEPTED < EXECUTING < CANCELING)
+  if (st.revision > 0 && IsTerminal(st.state)) return;
+  if (st.revision > 0 && !IsTerminal(s) && static_cast<int>(s) <= static_cast<int>(st.state)) return;
+  st.id = rec->id;
+  st.client_id = rec->client_id;
+  st.state = s;
+  st.code = code;
+  st.message = text;
+  st.queue_position = queue_pos;
+  st.backend = config_.backend;
+  ++st.revision;
+  msg::GoalStatus m = detail::ToIdl(st);
+  status_w_->write(&m);
+}
+
+void ExplorationService::Impl::PublishReject(const GoalId& id, const std::string& client, ReasonCode code,
+                                             const std::string& text) {
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = id;
+  rec->client_id = client;
+  PublishStatus(rec, GoalState::kRejected, code, text);
+  std::lock_guard<std::mutex> lock(mutex_);
+  MarkEnded(rec);
+}
+
+// under mutex_: a goal that never ran (canceled while queued, shutdown)
+void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& text) {
+  GoalResult r;
+  r.id = rec->id;
+  r.state = s;
+  r.code = code;
+  r.message = text;
+  r.backend = config_.backend;
+  r.scene_name = rec->scene_name;
+  r.termination = exploration::TerminationReason::kCanceled;
+  WriteResult(rec, r);
+  PublishStatus(rec, s, code, text);
+  rec->result_published = true;
+  MarkEnded(rec);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  if (s == GoalState::kCanceled) ++stats_.goals_canceled;
+  else ++stats_.goals_aborted;
+}
+
+void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
+  static std::mutex result_mutex;  // result_sample_ is shared by dispatcher and publisher
+  std::lock_guard<std::mutex> lock(result_mutex);
+  detail::ToIdl(r, rec->client_id, &result_sample_);
+  result_w_->write(&result_sample_);
+}
+
+// under mutex_
+void ExplorationService::Impl::MarkEnded(const RecordPtr& rec) {
+  rec->ended = true;
+  rec->ended_at = Clock::now();
+  ended_.push_back(rec);
+}
+
+void ExplorationService::Impl::PublishLoop() {
+  while (true) {
+    bool stop = false;
+    {
+      std::unique_lock<std::mutex> lock(publish_mutex_);
+      publish_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] { return publish_pending_; });
+      publish_pending_ = false;
+      stop = stop_publish_;
+    }
+    std::vector<RecordPtr> active;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active = active_;
+    }
+    bool any_finished = false;
+    for (auto& rec : active) any_finished |= Drain(rec);
+    if (any_finished) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_.erase(std::remove_if(active_.begin(), active_.end(), [](const RecordPtr& r) { return r->result_published; }),
+                    active_.end());
+    }
+    if (any_finished) NotifyDispatcher();
+    if (stop) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (active_.empty()) break;
+    }
+  }
+}
+
+// drains one goal's outbox into the writers; true when its result went out
+bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
+  detail::GoalOutbox& box = *rec->box;
+  bool executing = false, progress = false, done = false;
+  exploration::ProgressSample p;
+  std::uint64_t stamp = 0;
+  std::vector<exploration::ContactPoint> cloud;
+  std::deque<exploration::ReconfigurationEvent> events;
+  GoalResult result;
+  {
+    std::lock_guard<std::mutex> lock(box.mutex);
+    executing = box.executing && !rec->executing_published;
+    if (box.progress_dirty) {
+      p = box.progress;
+      stamp = box.progress_stamp_ns;
+      box.progress_dirty = false;
+      progress = true;
+    }
+    cloud.swap(box.cloud);
+    events.swap(box.events);
+    if (box.done) {
+      done = true;
+      result = std::move(box.result);
+    }
+  }
+  if (executing) {
+    rec->executing_published = true;
+    PublishStatus(rec, GoalState::kExecuting, ReasonCode::kNone, "exploring");
+  }
+  if (progress) {
+    msg::Progress m = detail::ToIdl(rec->id, p, stamp);
+    progress_w_->write(&m);
+  }
+  constexpr std::size_t kChunk = 4096;
+  for (std::size_t i = 0; i < cloud.size(); i += kChunk) {
+    msg::CloudChunk c;
+    c.goal_id(rec->id);
+    c.seq(rec->cloud_seq++);
+    c.first_index(rec->cloud_index);
+    const std::size_t n = std::min(kChunk, cloud.size() - i);
+    c.points().reserve(n);
+    for (std::size_t j = i; j < i + n; ++j) c.points().push_back(detail::ToIdl(cloud[j]));
+    rec->cloud_index += static_cast<std::uint32_t>(n);
+    cloud_w_->write(&c);
+  }
+  for (const auto& e : events) {
+    msg::ReconfigurationEvent m = detail::ToIdl(rec->id, rec->event_seq++, e);
+    event_w_->write(&m);
+  }
+  if (!done) return false;
+  result.cloud_chunks = rec->cloud_seq;
+  // the result goes out before the end state, so a client seeing the end finds it
+  WriteResult(rec, result);
+  PublishStatus(rec, result.state, result.code, result.message);
+  msg::Progress key;
+  key.goal_id(rec->id);
+  progress_w_->unregister_instance(&key, fdds::HANDLE_NIL);
+  Log("goal " + ToString(rec->id) + " " + GoalStateName(result.state) + ": " + result.message + ", " +
+      std::to_string(result.steps) + " steps, " + std::to_string(result.contacts) + " contacts, " +
+      std::to_string(result.cloud_chunks) + " chunks, " + std::to_string(result.wall_time_s) + " s");
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    if (result.state == GoalState::kSucceeded) ++stats_.goals_succeeded;
+    else if (result.state == GoalState::kCanceled) ++stats_.goals_canceled;
+    else ++stats_.goals_aborted;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  rec->result_published = true;
+  MarkEnded(rec);
+  return true;
+}
+
+ExplorationService::ExplorationService(ServiceConfig config, LogFn log)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(log))) {}
+ExplorationService::~ExplorationService() = default;
+void ExplorationService::Start() { impl_->Start(); }
+void ExplorationService::Stop() { impl_->Stop(); }
+bool ExplorationService::running() const { return impl_->running_; }
+const ServiceConfig& ExplorationService::config() const { return impl_->config_; }
+ServiceStats ExplorationService::stats() const {
+  std::lock_guard<std::mutex> lock(impl_->stats_mutex_);
+  return impl_->stats_;
+}
+
+}  // namespace tactex::dds

@@ -1,0 +1,195 @@
+#include "goal_worker.hpp"
+
+#include <chrono>
+#include <time.h>
+
+#include "tactex/exploration/evaluation.hpp"
+#include "tactex/exploration/explorer.hpp"
+#include "tactex/hal/hardware_handle.hpp"
+
+namespace tactex::dds::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t MonotonicNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
+}
+
+GoalResult Aborted(ReasonCode code, const std::string& why) {
+  GoalResult r;
+  r.state = GoalState::kAborted;
+  r.code = code;
+  r.message = why;
+  return r;
+}
+
+}  // namespace
+
+// runs on the control loop's thread: copy, short lock, notify, return
+class GoalWorker::Observer final : public exploration::ExplorationObserver {
+ public:
+  Observer(GoalOutbox* box, const std::function<void()>& notify) : box_(box), notify_(notify) {}
+  void OnProgress(const exploration::ProgressSample& p) override {
+    history.push_back(p);
+    {
+      std::lock_guard<std::mutex> lock(box_->mutex);
+      box_->progress = p;
+      box_->progress_stamp_ns = MonotonicNs();
+      box_->progress_dirty = true;
+    }
+    notify_();
+  }
+  void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
+    std::lock_guard<std::mutex> lock(box_->mutex);
+    if (box_->cloud.size() + c.size() > GoalOutbox::kMaxPendingPoints) {
+      box_->dropped += static_cast<std::uint32_t>(c.size());
+      return;
+    }
+    box_->cloud.insert(box_->cloud.end(), c.begin(), c.end());
+  }
+  void OnReconfiguration(const exploration::ReconfigurationEvent& e) override {
+    events.push_back(e);
+    {
+      std::lock_guard<std::mutex> lock(box_->mutex);
+      if (box_->events.size() >= GoalOutbox::kMaxPendingEvents) {
+        ++box_->dropped;
+        return;
+      }
+      box_->events.push_back(e);
+    }
+    notify_();
+  }
+  std::vector<exploration::ProgressSample> history;
+  std::vector<exploration::ReconfigurationEvent> events;
+
+ private:
+  GoalOutbox* box_;
+  const std::function<void()>& notify_;
+};
+
+GoalWorker::GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify)
+    : goal_(std::move(goal)), env_(std::move(env)), box_(std::move(box)), notify_(std::move(notify)) {}
+
+void GoalWorker::Abort(ReasonCode code, const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lock(abort_mutex_);
+    abort_code_ = code;
+    abort_reason_ = why;
+  }
+  abort_.store(true);
+}
+
+void GoalWorker::Run() {
+  GoalResult r;
+  try {
+    r = Execute();
+  } catch (const std::exception& e) {
+    r = Aborted(ReasonCode::kBackendFault, std::string("exploration failed: ") + e.what());
+  } catch (...) {
+    r = Aborted(ReasonCode::kBackendFault, "exploration failed: unknown exception");
+  }
+  Finish(std::move(r));
+}
+
+void GoalWorker::Finish(GoalResult r) {
+  r.id = goal_.spec.id;
+  r.backend = env_.backend;
+  r.scene_name = goal_.spec.scene_name;
+  {
+    std::lock_guard<std::mutex> lock(box_->mutex);
+    r.dropped_samples = box_->dropped;
+    box_->result = std::move(r);
+    box_->done = true;
+  }
+  notify_();
+}
+
+GoalResult GoalWorker::Execute() {
+  const auto t0 = Clock::now();
+  hal::HardwareHandle hw(env_.loader->Load(env_.backend));
+  hal::BackendConfig cfg;
+  cfg.hand = env_.hand;
+  cfg.object = goal_.spec.object;
+  cfg.control_period_s = env_.control_period_s;
+  cfg.options_yaml = env_.backend_options_yaml;
+  hal::Status st = hw.Configure(cfg);
+  if (!st.ok()) {
+    const ReasonCode c = st.code() == hal::Status::Code::kUnsupported ? ReasonCode::kUnsupported
+                                                                       : ReasonCode::kBackendFault;
+    return Aborted(c, "backend configure: " + st.ToString());
+  }
+  st = hw.Activate();
+  if (!st.ok()) return Aborted(ReasonCode::kBackendFault, "backend activate: " + st.ToString());
+
+  exploration::Explorer explorer(hw, goal_.params, goal_.estimate);
+  Observer observer(box_.get(), notify_);
+  explorer.AddObserver(&observer);
+  {
+    std::lock_guard<std::mutex> lock(box_->mutex);
+    box_->executing = true;
+  }
+  notify_();
+
+  double sum_us = 0.0, max_us = 0.0;
+  int timed = 0;
+  exploration::StepOutcome out;
+  while (true) {
+    if (cancel_.load() || abort_.load()) explorer.RequestCancel();
+    const auto s0 = Clock::now();
+    out = explorer.Step();
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - s0).count();
+    sum_us += us;
+    max_us = std::max(max_us, us);
+    ++timed;
+    if (out.finished || !out.status.ok()) break;
+  }
+  hw.Deactivate();
+
+  const exploration::ExplorationResult& er = explorer.result();
+  GoalResult r;
+  r.termination = er.reason;
+  r.message = er.message;
+  if (abort_.load()) {
+    std::lock_guard<std::mutex> lock(abort_mutex_);
+    r.state = GoalState::kAborted;
+    r.code = abort_code_;
+    r.message = abort_reason_;
+  } else if (!out.status.ok() || er.reason == exploration::TerminationReason::kFault) {
+    r.state = GoalState::kAborted;
+    r.code = ReasonCode::kBackendFault;
+    if (r.message.empty()) r.message = out.status.ToString();
+  } else if (er.reason == exploration::TerminationReason::kCanceled) {
+    r.state = GoalState::kCanceled;
+    r.message = "canceled by the client";
+  } else {
+    r.state = GoalState::kSucceeded;
+    r.message = exploration::TerminationReasonName(er.reason);
+  }
+  r.steps = er.steps;
+  r.sim_time_s = er.sim_time_s;
+  r.contacts = static_cast<int>(er.cloud.size());
+  r.cloud = er.cloud;
+  r.attractive_initial = er.attractive_initial;
+  r.attractive_remaining = static_cast<int>(er.attractive_remaining.size());
+  r.reconfigurations_small = er.reconfigurations_small;
+  r.reconfigurations_large = er.reconfigurations_large;
+  r.history = std::move(observer.history);
+  r.events = std::move(observer.events);
+  r.loop_step_mean_us = timed ? sum_us / timed : 0.0;
+  r.loop_step_max_us = max_us;
+  if (env_.evaluate_quality && hw.ground_truth() && !er.cloud.empty()) {
+    const exploration::CloudQuality q = exploration::EvaluateCloud(er.cloud, *hw.ground_truth());
+    r.has_quality = true;
+    r.coverage_5mm = q.coverage;
+    r.mean_error_mm = 1e3 * q.mean_distance;
+    r.max_error_mm = 1e3 * q.max_distance;
+    r.chamfer_mm = 1e3 * q.chamfer;
+  }
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace tactex::dds::detail

@@ -1,0 +1,69 @@
+#include "tactex/dds/param_overrides.hpp"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+namespace tactex::dds {
+namespace {
+
+using exploration::ExplorationParams;
+enum class Kind { kReal, kInt, kBool };
+
+struct Entry {
+  const char* name;
+  Kind kind;
+  std::function<void(ExplorationParams&, double)> set;
+};
+
+#define TX_REAL(path) Entry{#path, Kind::kReal, [](ExplorationParams& p, double v) { p.path = v; }}
+#define TX_INT(path) Entry{#path, Kind::kInt, [](ExplorationParams& p, double v) { p.path = static_cast<int>(v); }}
+#define TX_BOOL(path) Entry{#path, Kind::kBool, [](ExplorationParams& p, double v) { p.path = v != 0.0; }}
+
+const std::vector<Entry>& Table() {
+  static const std::vector<Entry> kTable = {
+      TX_REAL(control_period),
+      TX_REAL(field.grid_spacing), TX_REAL(field.exploration_margin), TX_REAL(field.C_a),
+      TX_REAL(field.k_P), TX_REAL(field.softening), TX_REAL(field.d_min), TX_REAL(field.cluster_cell),
+      TX_INT(velocity.window_n), TX_REAL(velocity.window_spacing), TX_BOOL(velocity.analytic_gradient),
+      TX_REAL(velocity.k_v), TX_REAL(velocity.v_max_rcp), TX_REAL(velocity.v_max_tcp),
+      TX_REAL(velocity.k_cs), TX_REAL(velocity.k_cs_perp), TX_REAL(velocity.rcp_max_force),
+      TX_REAL(velocity.tcp_max_force),
+      TX_REAL(contact.normal_radius), TX_INT(contact.max_hull_points),
+      TX_REAL(deadlock.filter_tau), TX_REAL(deadlock.nu_tcp_min), TX_REAL(deadlock.nu_rcp_min),
+      TX_REAL(deadlock.nu_rcp2_min), TX_REAL(deadlock.nu_tcp_max), TX_INT(deadlock.warmup_steps),
+      TX_INT(deadlock.refractory_steps), TX_INT(deadlock.max_small_steps), TX_INT(deadlock.large_steps),
+      TX_BOOL(palm.enabled), TX_REAL(palm.d_m), TX_REAL(palm.gain), TX_REAL(palm.max_torque),
+      TX_BOOL(coupling.enabled), TX_REAL(coupling.omega_max), TX_REAL(coupling.gamma_max),
+      TX_REAL(coupling.F0), TX_REAL(coupling.exponent),
+      TX_REAL(init.standoff), TX_INT(init.move_steps), TX_INT(init.settle_steps), TX_INT(init.ik_iterations),
+      TX_INT(termination.max_steps), TX_INT(termination.contact_target),
+      TX_REAL(termination.coverage_target), TX_BOOL(termination.stop_when_exhausted),
+  };
+  return kTable;
+}
+
+}  // namespace
+
+void ApplyParamOverrides(const std::vector<std::pair<std::string, double>>& overrides, ExplorationParams* params) {
+  for (const auto& [name, value] : overrides) {
+    const Entry* found = nullptr;
+    for (const Entry& e : Table())
+      if (name == e.name) found = &e;
+    if (!found) throw std::invalid_argument("params." + name + ": unknown parameter");
+    if (!std::isfinite(value)) throw std::invalid_argument("params." + name + ": value is not finite");
+    if (found->kind == Kind::kInt && (value != std::floor(value) || std::fabs(value) > 1e9))
+      throw std::invalid_argument("params." + name + ": must be an integer in [-1e9, 1e9]");
+    if (found->kind == Kind::kBool && value != 0.0 && value != 1.0)
+      throw std::invalid_argument("params." + name + ": must be 0 or 1");
+    found->set(*params, value);
+  }
+}
+
+std::vector<std::string> OverridableParamNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : Table()) names.push_back(e.name);
+  return names;
+}
+
+}  // namespace tactex::dds

@@ -1,0 +1,115 @@
+#include "tactex/dds/service_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace tactex::dds {
+namespace {
+
+void Range(bool ok, const std::string& field, const std::string& allowed) {
+  if (!ok) throw std::invalid_argument("service config '" + field + "' must be " + allowed);
+}
+
+bool ValidName(const std::string& s) {
+  if (s.empty() || s.size() > 63) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
+}  // namespace
+
+void ServiceConfig::Validate() const {
+  Range(ValidName(service_name), "service_name", "1..63 characters of [A-Za-z0-9_.-]");
+  Range(domain_id >= 0 && domain_id <= 232, "domain_id", "in [0, 232]");
+  Range(ValidName(backend), "backend", "a plugin name of [A-Za-z0-9_.-]");
+  Range(max_concurrent_goals >= 1 && max_concurrent_goals <= 64, "max_concurrent_goals", "in [1, 64]");
+  Range(max_queued_goals >= 0 && max_queued_goals <= 1024, "max_queued_goals", "in [0, 1024]");
+  Range(max_steps >= 1 && max_steps <= 10000000, "max_steps", "in [1, 1e7]");
+  Range(default_steps >= 1 && default_steps <= max_steps, "default_steps", "in [1, max_steps]");
+  Range(std::isfinite(result_retention_s) && result_retention_s >= 1.0 && result_retention_s <= 30 * 86400.0,
+        "result_retention_s", "in [1, 2592000] s");
+  Range(max_retained_goals >= 1 && max_retained_goals <= 100000, "max_retained_goals", "in [1, 100000]");
+  Range(max_attractive_sources >= 1 && max_attractive_sources <= 1000000, "max_attractive_sources", "in [1, 1e6]");
+  Range(std::isfinite(max_object_extent) && max_object_extent > 0.0 && max_object_extent <= 10.0,
+        "max_object_extent", "in (0, 10] m");
+  Range(std::isfinite(control_period_s) && control_period_s >= 1e-4 && control_period_s <= 1.0,
+        "control_period_s", "in [1e-4, 1] s");
+}
+
+ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("service config is not valid YAML: ") + e.what());
+  }
+  if (root.IsNull()) return c;
+  if (!root.IsMap()) throw std::invalid_argument("service config must be a YAML mapping");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    try {
+      if (key == "service_name") c.service_name = v.as<std::string>();
+      else if (key == "domain_id") c.domain_id = v.as<int>();
+      else if (key == "backend") c.backend = v.as<std::string>();
+      else if (key == "backend_options") {
+        YAML::Emitter out;
+        out << v;
+        c.backend_options_yaml = v.IsNull() ? "" : out.c_str();
+      } else if (key == "plugin_paths") c.plugin_paths = v.as<std::vector<std::string>>();
+      else if (key == "urdf_path") c.urdf_path = v.as<std::string>();
+      else if (key == "qos_profile_file") c.qos_profile_file = v.as<std::string>();
+      else if (key == "mesh_dirs") c.mesh_dirs = v.as<std::vector<std::string>>();
+      else if (key == "max_concurrent_goals") c.max_concurrent_goals = v.as<int>();
+      else if (key == "max_queued_goals") c.max_queued_goals = v.as<int>();
+      else if (key == "default_steps") c.default_steps = v.as<int>();
+      else if (key == "max_steps") c.max_steps = v.as<int>();
+      else if (key == "result_retention_s") c.result_retention_s = v.as<double>();
+      else if (key == "max_retained_goals") c.max_retained_goals = v.as<int>();
+      else if (key == "max_attractive_sources") c.max_attractive_sources = v.as<int>();
+      else if (key == "max_object_extent") c.max_object_extent = v.as<double>();
+      else if (key == "control_period_s") c.control_period_s = v.as<double>();
+      else if (key == "evaluate_quality") c.evaluate_quality = v.as<bool>();
+      else throw std::invalid_argument("service config: unknown key '" + key + "'");
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
+    }
+  }
+  return c;
+}
+
+ServiceConfig LoadServiceConfig(const std::string& path, ServiceConfig base) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read service config file '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseServiceConfig(ss.str(), std::move(base));
+}
+
+namespace {
+std::string FirstExisting(const std::string& a, const std::string& b) {
+  if (std::ifstream(a).good()) return a;
+  return b;
+}
+}  // namespace
+
+std::string DefaultQosProfileFile() {
+  if (const char* env = std::getenv("TACTEX_QOS_PROFILE")) return env;
+  return FirstExisting(TACTEX_CONFIG_BUILD_DIR "/tactex_qos.xml", TACTEX_CONFIG_INSTALL_DIR "/tactex_qos.xml");
+}
+
+std::string DefaultUrdfFile() {
+  return FirstExisting(TACTEX_MODEL_BUILD_DIR "/tactex_hand.urdf", TACTEX_MODEL_INSTALL_DIR "/tactex_hand.urdf");
+}
+
+std::string DefaultModelDir() {
+  return std::ifstream(TACTEX_MODEL_BUILD_DIR "/tactex_hand.urdf").good() ? TACTEX_MODEL_BUILD_DIR
+                                                                          : TACTEX_MODEL_INSTALL_DIR;
+}
+
+}  // namespace tactex::dds

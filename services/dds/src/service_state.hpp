@@ -1,0 +1,34 @@
+#pragma once
+// Private: per-goal bookkeeping of the service.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "goal_validation.hpp"
+#include "goal_worker.hpp"
+
+namespace tactex::dds::detail {
+
+struct GoalRecord {
+  using Clock = std::chrono::steady_clock;
+  GoalId id{};
+  std::string client_id;
+  std::string scene_name;
+  GoalStatusInfo status;            ///< last published (guarded by the status mutex)
+  std::optional<ValidGoal> goal;    ///< while queued
+  std::shared_ptr<GoalOutbox> box;  ///< once started
+  std::unique_ptr<GoalWorker> worker;
+  std::thread thread;
+  bool worker_joined = false;
+  // publisher-thread state
+  bool executing_published = false;
+  std::uint32_t cloud_seq = 0, cloud_index = 0, event_seq = 0;
+  bool result_published = false;
+  // end bookkeeping (service mutex)
+  bool ended = false;
+  Clock::time_point ended_at;
+};
+
+}  // namespace tactex::dds::detail
