@@ -22,7 +22,7 @@ PARTS = [
     ("ear_cup", (-0.070, 0.0, -0.010), (0.028, 0.028, 0.017), 0.3, 1.0),
     ("mouth_cup", (0.070, 0.0, -0.010), (0.025, 0.025, 0.016), 0.3, 1.0),
 ]
-N_U, N_V = 28, 56  # latitude, longitude segments per part
+N_U, N_V = 20, 40  # latitude, longitude segments per part
 
 
 def spow(x, e):

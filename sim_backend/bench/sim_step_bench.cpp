@@ -69,7 +69,7 @@ void Run(benchmark::State& state, const std::string& scene, const std::string& o
     return;
   }
   const Eigen::Vector3d centre = b->world()->ObjectPose().translation();
-  long contacts = 0;
+  long contacts = 0, joints = 0;
   for (auto _ : state) {
     b->WriteCartesian(PressOnto(*b, centre, 0.01));
     if (!b->Advance().ok()) {
@@ -77,6 +77,7 @@ void Run(benchmark::State& state, const std::string& scene, const std::string& o
       break;
     }
     contacts += PadsInContact(*b);
+    joints += b->world()->num_contacts();
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["steps_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
@@ -84,6 +85,7 @@ void Run(benchmark::State& state, const std::string& scene, const std::string& o
   state.counters["episode_s"] =
       benchmark::Counter(n / kEpisodeSteps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["pads_in_contact"] = n > 0 ? contacts / n : 0.0;
+  state.counters["contact_joints"] = n > 0 ? joints / n : 0.0;
 }
 
 void BM_SimControlPeriod_Sphere(benchmark::State& s) { Run(s, "sphere_r50_close", ""); }

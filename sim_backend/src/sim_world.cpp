@@ -139,6 +139,7 @@ std::string SimWorld::CheckBodies() const {
 
 void SimWorld::Collide(int substep) {
   substep_ = substep;
+  num_contacts_ = 0;
   if (object_geom_) dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), object_geom_, this, &NearCallback);
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), ground_, this, &NearCallback);
   if (params_.self_collision) dSpaceCollide(robot_space_, this, &NearCallback);
@@ -169,6 +170,7 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     c.surface.soft_erp = params_.contact_erp;
     c.surface.soft_cfm = params_.contact_cfm;
     dJointID j = dJointCreateContact(world_, contacts_, &c);
+    ++num_contacts_;
     dJointAttach(j, t1.body >= 0 ? bodies_[t1.body] : nullptr, t2.body >= 0 ? bodies_[t2.body] : nullptr);
     if (object && robot.body >= 0) RecordPadContact(robot.body, ToEigen(c.geom.pos));
   }

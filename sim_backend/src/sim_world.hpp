@@ -80,6 +80,8 @@ class SimWorld {
   Eigen::Isometry3d ObjectPose() const;
   /// Number of dynamic bodies (the object has none: it is a static geom).
   int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  /// Contact joints created in the last physics substep.
+  int num_contacts() const { return num_contacts_; }
 
   Actuators& actuators() { return actuators_; }
   const hal::HandDescription& hand() const { return *hand_; }
@@ -127,6 +129,7 @@ class SimWorld {
   std::vector<RawPadContact> pad_hits_;
   std::vector<std::vector<int>> pads_of_body_;
   int substep_ = -1;
+  int num_contacts_ = 0;
   unsigned long rand_seed_ = 0;  // this world's state of ODE's global dRand
   std::vector<dContact> contact_buf_;
   Actuators actuators_;

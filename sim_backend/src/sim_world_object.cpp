@@ -43,6 +43,8 @@ void WorldBuilder::BuildObject(SimWorld& w) {
                                   static_cast<int>(m.vertices.size()), w.mesh_indices_.data(),
                                   static_cast<int>(w.mesh_indices_.size()), 3 * sizeof(dTriIndex));
       w.object_geom_ = dCreateTriMesh(nullptr, w.mesh_data_, nullptr, nullptr, nullptr);
+      // temporal coherence caches for the hand's primitive kinds
+      for (int cls : {dSphereClass, dBoxClass, dCapsuleClass}) dGeomTriMeshEnableTC(w.object_geom_, cls, 1);
       break;
     }
   }

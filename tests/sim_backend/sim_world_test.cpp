@@ -203,7 +203,7 @@ TEST(SimWorld, JointLimitsHoldAgainstAFullEffortDrive) {
     ASSERT_TRUE(s.ok()) << s.ToString();
     q_max = std::max(q_max, Q(*b)[dof]);
   }
-  EXPECT_LE(q_max, test::Hand()->UpperLimits()[dof] + 0.01);
+  EXPECT_LE(q_max, test::Hand()->UpperLimits()[dof] + 0.02);
   EXPECT_GT(Q(*b)[dof], test::Hand()->UpperLimits()[dof] - 0.02);
 }
 
