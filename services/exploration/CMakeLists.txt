@@ -10,6 +10,7 @@ add_library(tactex_exploration SHARED
   src/coupling.cpp
   src/deadlock_detector.cpp
   src/control_core.cpp
+  src/naive_strategy.cpp
   src/explorer.cpp
   src/explorer_io.cpp
   src/object_estimate.cpp

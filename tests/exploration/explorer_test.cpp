@@ -8,6 +8,7 @@
 
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/explorer.hpp"
+#include "tactex/exploration/naive_strategy.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 #include "tactex/hal/hardware_handle.hpp"
 
@@ -64,6 +65,12 @@ class StubExploration : public ::testing::Test {
 TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   ExplorationParams p;
   p.termination.max_steps = 600;
+  // The kinematic stub has no sliding contact physics: with the sim-tuned
+  // d_min (1.5 cm) its hand stalls in front of the sphere after the first
+  // touch (2 contacts in 600 steps; 1.6-1.8 cm the same). This test checks
+  // the plumbing (contacts on the surface, observers, termination), so it
+  // uses the former 2.2 cm. See the sim floor test for the defaults.
+  p.field.d_min = 0.022;
   Explorer ex(*hw_, p, EstimateFromObject(object_));
   Recorder rec;
   ex.AddObserver(&rec);
@@ -114,6 +121,75 @@ TEST_F(StubExploration, ContactTargetTerminates) {
   EXPECT_GE(ex.result().cloud.size(), 10u);
 }
 
+TEST(StrategyNames, ParseAndNameRoundTrip) {
+  Strategy s = Strategy::kNaive;
+  EXPECT_TRUE(ParseStrategy("field", &s));
+  EXPECT_EQ(s, Strategy::kPotentialField);
+  EXPECT_TRUE(ParseStrategy("naive", &s));
+  EXPECT_EQ(s, Strategy::kNaive);
+  EXPECT_FALSE(ParseStrategy("random", &s));
+  EXPECT_EQ(s, Strategy::kNaive);
+  EXPECT_STREQ(StrategyName(Strategy::kPotentialField), "field");
+  EXPECT_STREQ(StrategyName(Strategy::kNaive), "naive");
+  EXPECT_EQ(ExplorationParams{}.strategy, Strategy::kPotentialField);
+}
+
+// the comparison baseline: random unvisited grid points, no field, no
+// reconfiguration; same contact recording and termination
+TEST_F(StubExploration, NaiveStrategyProducesContactsOnTheSphere) {
+  ExplorationParams p;
+  p.strategy = Strategy::kNaive;
+  p.termination.max_steps = 600;
+  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  ASSERT_NE(ex.naive(), nullptr);
+  Recorder rec;
+  ex.AddObserver(&rec);
+  ASSERT_TRUE(ex.Run().ok());
+  const ExplorationResult& r = ex.result();
+  EXPECT_TRUE(r.reason == TerminationReason::kStepBudget ||
+              r.reason == TerminationReason::kAttractiveExhausted)
+      << TerminationReasonName(r.reason);
+  ASSERT_GT(r.cloud.size(), 20u);
+  const Eigen::Vector3d c = object_.X_WO.translation();
+  for (const ContactPoint& cp : r.cloud) EXPECT_NEAR((cp.p_W - c).norm(), 0.05, 1e-3);
+  EXPECT_LT(static_cast<int>(r.attractive_remaining.size()), r.attractive_initial);
+  EXPECT_EQ(r.reconfigurations_small + r.reconfigurations_large, 0);
+  EXPECT_EQ(rec.events, 0);
+  EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
+  // the targets are grid points of P_a
+  ASSERT_EQ(ex.naive()->targets().size(), 5u);
+}
+
+TEST(NaiveStrategy, SameSeedSameTargetsAndHeadsForThem) {
+  ObjectEstimate est;
+  est.center_W = Eigen::Vector3d(0.3, 0.0, 0.3);
+  est.extents = Eigen::Vector3d::Constant(0.1);
+  ExplorationParams p;
+  SourceField field(p.field, est);
+  ControlInput in;
+  in.p_tcp_W = Eigen::Vector3d(0.15, 0.0, 0.3);
+  for (int f = 0; f < 5; ++f) {
+    FingerInput fi;
+    fi.finger = f;
+    fi.pad = f;
+    fi.p_W = Eigen::Vector3d(0.2, 0.01 * f, 0.3);
+    in.fingers.push_back(fi);
+  }
+  NaiveStrategy a(p.naive, p.velocity), b(p.naive, p.velocity);
+  ControlOutput oa, ob;
+  a.Update(in, field, &oa);
+  b.Update(in, field, &ob);
+  ASSERT_EQ(a.targets().size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(a.targets()[i].isApprox(b.targets()[i]));
+    // toward the target, within the speed limit
+    EXPECT_GT(oa.v_rcp_W[i].dot(a.targets()[i] - in.fingers[i].p_W), 0.0);
+    EXPECT_LE(oa.v_rcp_W[i].norm(), p.velocity.v_max_rcp + 1e-12);
+  }
+  EXPECT_FALSE(oa.has_palm_target);
+  EXPECT_GT(oa.v_tcp_W.norm(), 0.0);
+}
+
 TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
   auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("stub"));
   hal::BackendConfig cfg;
@@ -137,7 +213,7 @@ namespace {
 
 // The ODE simulation's sphere r = 5 cm, close placement (scene sphere_r50_close
 // position), 2500 steps with the default parameters. The floor is what the
-// defaults really reach (measured 0.39), not the 0.90 goal.
+// defaults really reach (measured 0.67), not the 0.90 goal.
 TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
   const auto available = hal::PluginLoader().Available();
   if (std::find(available.begin(), available.end(), "sim") == available.end())
@@ -157,7 +233,8 @@ TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
   ASSERT_NE(hw->ground_truth(), nullptr);
   const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
   RecordProperty("coverage", std::to_string(q.coverage));
-  EXPECT_GE(q.coverage, 0.30);
+  EXPECT_GE(q.coverage, 0.62);
+  EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
   EXPECT_LT(q.mean_distance, 0.002);
   EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large, 12);
 }

@@ -169,11 +169,11 @@ TEST(DeadlockDetector, SmallReconfigurationEndsAboveTheUpperTcpThreshold) {
   p.warmup_steps = 0;
   DeadlockDetector d(p, 0.04);
   int k = 0;
-  while (d.Update(0.0, 0.002) != T::kSmallStart) ASSERT_LT(++k, 500);
+  while (d.Update(0.0, 0.5 * (p.nu_rcp_min + p.nu_rcp2_min)) != T::kSmallStart) ASSERT_LT(++k, 500);
   EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kSmall);
   int end = 0;
   for (; end < p.max_small_steps; ++end)
-    if (d.Update(0.05, 0.02) == T::kSmallEnd) break;
+    if (d.Update(2.5 * p.nu_tcp_max, 0.5 * (p.nu_rcp_min + p.nu_rcp2_min)) == T::kSmallEnd) break;
   EXPECT_LT(end, p.max_small_steps - 1);
   EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kExploring);
   EXPECT_GT(d.nu_tcp(), p.nu_tcp_max);

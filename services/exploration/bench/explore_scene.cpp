@@ -19,7 +19,76 @@ namespace {
 // TACTEX_TRACE=N: one line every N steps
 struct Trace : exploration::ExplorationObserver {
   int every = 0;
+  // TACTEX_DIAG=1: per-finger contact rate, penetration and palm standoff
+  // (evaluation only: uses the ground truth, never fed to the controller)
+  hal::HardwareHandle* hw = nullptr;
+  const hal::ObjectSpec* object = nullptr;
+  bool diag = false;
+  int samples = 0;
+  int touching_steps[5] = {0, 0, 0, 0, 0};
+  int deep_steps[5] = {0, 0, 0, 0, 0};   // RCP inside the object's surface
+  double min_signed[5] = {1, 1, 1, 1, 1};
+  double max_pad_offset[5] = {0, 0, 0, 0, 0};  // |contact - RCP|
+  int far_steps[5] = {0, 0, 0, 0, 0};  // pad contact > 12 mm from the RCP (FK off)
+  int palm_steps = 0;
+  double tcp_min = 1.0, tcp_sum = 0.0;
+  void Diagnose(const exploration::ProgressSample& p) {
+    hal::JointState js;
+    if (!hw->ReadJoints(&js).ok()) return;
+    std::vector<hal::PadReading> pads;
+    hw->ReadPads(&pads);
+    const hal::Kinematics& kin = hw->kinematics();
+    const auto ks = kin.Forward(js.position);
+    const auto& hand = hw->hand();
+    ++samples;
+    for (std::size_t i = 0; i < p.fingers.size() && i < 5; ++i)
+      touching_steps[i] += p.fingers[i] == exploration::FingerState::kContact;
+    int f = 0;
+    bool palm = false;
+    for (std::size_t r = 0; r < hand.rcps().size(); ++r) {
+      const auto& info = hand.rcps()[r];
+      const Eigen::Vector3d x = kin.RcpPosition(ks, static_cast<int>(r));
+      if (static_cast<int>(r) == hand.tcp_rcp()) {
+        const double d = hw->ground_truth()->DistanceToSurface(x);
+        tcp_min = std::min(tcp_min, d);
+        tcp_sum += d;
+        continue;
+      }
+      f = static_cast<int>(info.finger);
+      if (f < 0 || f > 4) continue;
+      double sd = hw->ground_truth()->DistanceToSurface(x);
+      if (object->kind == hal::ObjectSpec::Kind::kSphere)
+        sd = (x - object->X_WO.translation()).norm() - object->radius;
+      min_signed[f] = std::min(min_signed[f], sd);
+      deep_steps[f] += sd < 0.0;
+      if (info.pad >= 0 && info.pad < static_cast<int>(pads.size()) && pads[info.pad].in_contact)
+      {
+        const double off = (pads[info.pad].p_W - x).norm();
+        max_pad_offset[f] = std::max(max_pad_offset[f], off);
+        far_steps[f] += off > 0.012;
+      }
+    }
+    for (std::size_t i = 0; i < pads.size() && i < hand.pads().size(); ++i)
+      if (hand.pads()[i].is_palm && pads[i].in_contact) palm = true;
+    palm_steps += palm;
+  }
+  void Report() const {
+    if (!diag || samples == 0) return;
+    std::printf("diag: contact rate per finger (thumb..little):");
+    for (int i = 0; i < 5; ++i) std::printf(" %.2f", static_cast<double>(touching_steps[i]) / samples);
+    std::printf("\ndiag: RCP inside object (steps fraction):");
+    for (int i = 0; i < 5; ++i) std::printf(" %.2f", static_cast<double>(deep_steps[i]) / samples);
+    std::printf("\ndiag: min signed/unsigned RCP distance [mm]:");
+    for (int i = 0; i < 5; ++i) std::printf(" %.1f", 1e3 * min_signed[i]);
+    std::printf("\ndiag: max |pad contact - RCP| [mm]:");
+    for (int i = 0; i < 5; ++i) std::printf(" %.1f", 1e3 * max_pad_offset[i]);
+    std::printf("\ndiag: steps with pad contact > 12 mm from RCP:");
+    for (int i = 0; i < 5; ++i) std::printf(" %d", far_steps[i]);
+    std::printf("\ndiag: palm contact rate %.2f, TCP distance to surface min %.1f mean %.1f mm\n",
+                static_cast<double>(palm_steps) / samples, 1e3 * tcp_min, 1e3 * tcp_sum / samples);
+  }
   void OnProgress(const exploration::ProgressSample& p) override {
+    if (diag) Diagnose(p);
     if (every <= 0 || p.step % every != 0) return;
     int touching = 0;
     for (auto f : p.fingers) touching += f == exploration::FingerState::kContact;
@@ -40,7 +109,20 @@ void Override(exploration::ExplorationParams* p, const std::string& spec) {
     const std::size_t eq = kv.find('=');
     const std::string k = kv.substr(0, eq);
     const double v = std::atof(kv.substr(eq + 1).c_str());
-    if (k == "nu_tcp_min") p->deadlock.nu_tcp_min = v;
+    if (k == "strategy") {
+      if (!exploration::ParseStrategy(kv.substr(eq + 1), &p->strategy))
+        std::fprintf(stderr, "unknown strategy %s\n", kv.substr(eq + 1).c_str());
+    }
+    else if (k == "nu_tcp_min") p->deadlock.nu_tcp_min = v;
+    else if (k == "filter_tau") p->deadlock.filter_tau = v;
+    else if (k == "refractory") p->deadlock.refractory_steps = static_cast<int>(v);
+    else if (k == "max_small") p->deadlock.max_small_steps = static_cast<int>(v);
+    else if (k == "press") p->contact.press_speed = v;
+    else if (k == "exhausted") p->termination.stop_when_exhausted = v != 0.0;
+    else if (k == "naive_seed") p->naive.seed = static_cast<unsigned>(v);
+    else if (k == "tcp_max_force") p->velocity.tcp_max_force = v;
+    else if (k == "palm_gain") p->palm.gain = v;
+    else if (k == "grid") p->field.grid_spacing = v;
     else if (k == "nu_rcp_min") p->deadlock.nu_rcp_min = v;
     else if (k == "nu_rcp2_min") p->deadlock.nu_rcp2_min = v;
     else if (k == "nu_tcp_max") p->deadlock.nu_tcp_max = v;
@@ -92,7 +174,11 @@ int main(int argc, char** argv) {
   exploration::Explorer ex(hw, params, est);
   Trace trace;
   if (const char* t = std::getenv("TACTEX_TRACE")) trace.every = std::atoi(t);
+  trace.hw = &hw;
+  trace.object = &scene.object;
+  trace.diag = std::getenv("TACTEX_DIAG") != nullptr && hw.ground_truth() != nullptr;
   ex.AddObserver(&trace);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const hal::Status st = ex.Run();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -108,6 +194,7 @@ int main(int argc, char** argv) {
                 q.coverage, 1e3 * q.mean_distance, 1e3 * q.max_distance, 1e3 * q.chamfer,
                 scene.paper_reconfigurations);
   }
+  trace.Report();
   if (argc > 4) exploration::WriteCloudPcd(argv[4], r.cloud);
   return st.ok() ? 0 : 1;
 }

@@ -19,6 +19,14 @@ Eigen::Vector3d ControlCore::Gradient(const Eigen::Vector3d& p,
                         params_.velocity.window_spacing);
 }
 
+void ControlCore::UpdateSources(const ControlInput& in, ControlOutput* out) {
+  out->new_contacts.clear();
+  out->deleted_attractive = 0;
+  AddContacts(in, out);
+  for (const FingerInput& f : in.fingers) out->deleted_attractive += field_.DeleteAttractiveNear(f.p_W);
+  cloud_.insert(cloud_.end(), out->new_contacts.begin(), out->new_contacts.end());
+}
+
 void ControlCore::Update(const ControlInput& in, ControlOutput* out) {
   out->new_contacts.clear();
   out->deleted_attractive = 0;
@@ -66,7 +74,11 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
       const NormalEstimate est = ContactNormal(f.pad, in.step, contact->p_W, hint);
       out->normals[i] = est;
       // contact state: v projected onto the tangent plane; else the primary v
-      if (est.valid && !in.reconfiguring) v = ProjectOntoTangentPlane(v, est.n_W);
+      if (est.valid && !in.reconfiguring) {
+        v = ProjectOntoTangentPlane(v, est.n_W);
+        // ... plus a slight press so the sliding finger keeps its contact
+        v -= params_.contact.press_speed * est.n_W.normalized();
+      }
       if (est.valid)
         for (ContactPoint& cp : out->new_contacts)
           if (cp.pad == f.pad) {

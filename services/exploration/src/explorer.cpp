@@ -18,6 +18,8 @@ Explorer::Explorer(hal::HardwareHandle& hw, ExplorationParams params, ObjectEsti
       detector_(params_.deadlock, params_.control_period),
       io_(std::make_unique<Io>(hw.hand(), params_)) {
   result_.attractive_initial = core_->field().attractive_initial();
+  if (params_.strategy == Strategy::kNaive)
+    naive_ = std::make_unique<NaiveStrategy>(params_.naive, params_.velocity);
 }
 
 Explorer::~Explorer() = default;
@@ -93,13 +95,21 @@ StepOutcome Explorer::Step() {
     // IV.E: measured speeds -> low-pass filters -> deadlock state machine
     const double dt = Period();
     const Speeds sp = io_->MeasureSpeeds(rcp_p, dt);
-    HandleTransition(detector_.Update(sp.tcp, sp.rcp_mean));
-    in.reconfiguring = detector_.mode() == DeadlockDetector::Mode::kSmall;
     ControlOutput out;
-    core_->Update(in, &out);
+    bool large = false;
+    if (naive_ != nullptr) {
+      // baseline: the filters still run (published), reconfiguration does not
+      detector_.Update(sp.tcp, sp.rcp_mean);
+      core_->UpdateSources(in, &out);
+      naive_->Update(in, core_->field(), &out);
+    } else {
+      HandleTransition(detector_.Update(sp.tcp, sp.rcp_mean));
+      in.reconfiguring = detector_.mode() == DeadlockDetector::Mode::kSmall;
+      core_->Update(in, &out);
+      large = detector_.mode() == DeadlockDetector::Mode::kLarge;
+    }
     finger_states_ = out.finger_states;
-    s = detector_.mode() == DeadlockDetector::Mode::kLarge ? WriteLargeReconfiguration()
-                                                           : WriteExploration(out);
+    s = large ? WriteLargeReconfiguration() : WriteExploration(out);
     if (s.ok()) s = hw_.Advance();
     ++step_;
     Publish(out, detector_.nu_tcp(), detector_.nu_rcp());

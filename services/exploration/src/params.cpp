@@ -58,6 +58,31 @@ void ContactParams::Validate() const {
         max_hull_points, "in [5, 256]");
   NonNegative("contact.normal_reuse_distance", normal_reuse_distance);
   NonNegative("contact.normal_max_age", normal_max_age);
+  NonNegative("contact.press_speed", press_speed);
+}
+
+const char* StrategyName(Strategy s) {
+  switch (s) {
+    case Strategy::kPotentialField: return "field";
+    case Strategy::kNaive: return "naive";
+  }
+  return "unknown";
+}
+
+bool ParseStrategy(const std::string& name, Strategy* out) {
+  if (name == "field") {
+    *out = Strategy::kPotentialField;
+  } else if (name == "naive") {
+    *out = Strategy::kNaive;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void NaiveParams::Validate() const {
+  Positive("naive.gain", gain);
+  Check(retarget_steps >= 1, "naive.retarget_steps", retarget_steps, ">= 1");
 }
 
 void DeadlockParams::Validate() const {
@@ -103,6 +128,9 @@ void TerminationParams::Validate() const {
 void ExplorationParams::Validate() const {
   Check(control_period > 0.0 && control_period <= 1.0, "control_period", control_period,
         "in (0, 1] s");
+  Check(strategy == Strategy::kPotentialField || strategy == Strategy::kNaive, "strategy",
+        static_cast<double>(static_cast<int>(strategy)), "field or naive");
+  naive.Validate();
   field.Validate();
   velocity.Validate();
   contact.Validate();

@@ -53,6 +53,9 @@ class ControlCore {
  public:
   ControlCore(const ExplorationParams& params, const ObjectEstimate& estimate);
   void Update(const ControlInput& in, ControlOutput* out);
+  /// Only the bookkeeping of Update (contacts into P_r and the cloud,
+  /// deletion of P_a near the fingertips); no velocities. For other strategies.
+  void UpdateSources(const ControlInput& in, ControlOutput* out);
 
   const SourceField& field() const { return field_; }
   const std::vector<ContactPoint>& cloud() const { return cloud_; }

@@ -9,6 +9,7 @@
 #include "tactex/hal/hardware_handle.hpp"
 #include "tactex/exploration/control_core.hpp"
 #include "tactex/exploration/deadlock_detector.hpp"
+#include "tactex/exploration/naive_strategy.hpp"
 #include "tactex/exploration/params.hpp"
 #include "tactex/exploration/types.hpp"
 
@@ -47,6 +48,8 @@ class Explorer {
   ControlState state() const { return state_; }
   const ExplorationResult& result() const { return result_; }
   const ControlCore& core() const { return *core_; }
+  /// The baseline's state; nullptr unless params.strategy is kNaive.
+  const NaiveStrategy* naive() const { return naive_.get(); }
   const Eigen::VectorXd& start_configuration() const { return q_start_; }
   /// Observers are not owned and must outlive the Explorer.
   void AddObserver(ExplorationObserver* observer);
@@ -67,6 +70,7 @@ class Explorer {
   const ExplorationParams params_;
   const ObjectEstimate estimate_;
   std::unique_ptr<ControlCore> core_;
+  std::unique_ptr<NaiveStrategy> naive_;  ///< set for Strategy::kNaive
   DeadlockDetector detector_;
   std::unique_ptr<Io> io_;
   std::vector<ExplorationObserver*> observers_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 
 namespace tactex::exploration {
 
@@ -18,8 +19,11 @@ struct FieldParams {
   /// Softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2) [m]; keeps the
   /// field bounded at a source (a contact lies on the fingertip itself).
   double softening = 0.006;
-  /// An attractive source is deleted when a fingertip comes this close [m].
-  double d_min = 0.022;
+  /// An attractive source is deleted when a fingertip comes this close [m]:
+  /// "somewhat larger than the fingertip" (tip spheres 1.5-1.7 cm across).
+  /// 2.2 cm let the tips (and the FK error of a stretched finger chain in the
+  /// sim) delete the sources inside the object, which emptied P_a early.
+  double d_min = 0.015;
   /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
   void Validate() const;  ///< throws std::invalid_argument naming the field
@@ -37,7 +41,9 @@ struct VelocityParams {
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
   double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
   double k_cs_perp = 1.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp
-  double rcp_max_force = 30.0; ///< virtual actuator force limit [N], <= 0 backend default
+  /// Virtual actuator force limit [N], <= 0 backend default. 30 N stretched
+  /// the sim's finger chains (FK off by up to 5 cm, tips "inside" the object).
+  double rcp_max_force = 10.0;
   double tcp_max_force = 0.0;  ///< [N], <= 0 backend default
   void Validate() const;
 };
@@ -50,16 +56,24 @@ struct ContactParams {
   /// where it was estimated [m] (the normal varies slowly; saves a qhull call).
   double normal_reuse_distance = 0.003;
   int normal_max_age = 10;       ///< ... and for at most this many steps
+  /// Contact state: besides the tangent projection the RCP is pressed toward
+  /// the surface (along -n_est) at this speed, so a finger sliding over a
+  /// curved surface keeps its contact [m/s]; 0 = pure projection.
+  double press_speed = 0.006;
   void Validate() const;
 };
 
 /// Deadlock detection and reconfiguration (paper IV.E). Speeds [m/s].
 struct DeadlockParams {
   double filter_tau = 0.5;       ///< low-pass time constant [s]
-  double nu_tcp_min = 0.003;     ///< deadlock when nu_tcp below ...
-  double nu_rcp_min = 0.008;     ///< ... and nu_rcp below
-  double nu_rcp2_min = 0.002;    ///< large reconfiguration when nu_rcp below
-  double nu_tcp_max = 0.010;     ///< small reconfiguration ends above
+  // From the filtered-speed traces: on the sim a moving hand shows nu_tcp
+  // 0.015-0.03 and nu_rcp 0.035-0.1 (tips jitter in contact); the kinematic
+  // stub approaches at nu_tcp ~0.007 / nu_rcp ~0.015 and stalls below 0.005.
+  // Higher thresholds (0.012 / 0.035) fired constantly on the stub's approach.
+  double nu_tcp_min = 0.006;     ///< deadlock when nu_tcp below ...
+  double nu_rcp_min = 0.020;     ///< ... and nu_rcp below
+  double nu_rcp2_min = 0.006;    ///< large reconfiguration when nu_rcp below
+  double nu_tcp_max = 0.012;     ///< small reconfiguration ends above
   int warmup_steps = 40;         ///< no detection during the first steps
   int refractory_steps = 40;     ///< no detection this long after a reconfiguration
   int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
@@ -106,13 +120,40 @@ struct TerminationParams {
   /// Fraction of P_a consumed (exploration-space coverage, known without
   /// ground truth); 0 = off.
   double coverage_target = 0.0;
-  bool stop_when_exhausted = true;  ///< end when P_a is empty
+  /// End when P_a is empty. Off: the paper runs its 2500 steps; remaining
+  /// (even no) sources still leave the repulsive field and the palm contacts.
+  bool stop_when_exhausted = false;
+  void Validate() const;
+};
+
+/// Which strategy moves the fingers.
+enum class Strategy {
+  kPotentialField,  ///< the paper's dynamic potential field (default)
+  kNaive,           ///< baseline: straight to random unvisited grid points of P_a
+};
+const char* StrategyName(Strategy s);  ///< "field" / "naive"
+/// Parses "field" / "naive"; false (out untouched) for anything else.
+bool ParseStrategy(const std::string& name, Strategy* out);
+
+/// The naive comparison baseline (Strategy::kNaive): each finger heads
+/// straight for a random not-yet-visited point of P_a; no field, no
+/// reconfiguration, no palm reorientation; the TCP heads for the mean of the
+/// fingers' targets. Same initialisation, contact recording, deletion at d_min
+/// and termination as the field strategy.
+struct NaiveParams {
+  unsigned seed = 1;        ///< seed of the target choice
+  double gain = 2.0;        ///< v = gain * (target - p), limited by v_max_rcp / v_max_tcp [1/s]
+  /// A finger that has not reached its target after this many steps picks
+  /// another (an unreachable target, e.g. inside the object, would hold it forever).
+  int retarget_steps = 100;
   void Validate() const;
 };
 
 /// Every parameter of one exploration; one constant set for all objects.
 struct ExplorationParams {
   double control_period = 0.04;  ///< T [s], used when the backend clock does not move
+  Strategy strategy = Strategy::kPotentialField;
+  NaiveParams naive;
   FieldParams field;
   VelocityParams velocity;
   ContactParams contact;
