@@ -190,6 +190,10 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
   {
     std::lock_guard<std::mutex> lock(impl_->mutex_);
     impl_->sent_.insert(goal.id);
+    // what we saw of another client's goal with this id is not our answer
+    auto it = impl_->status_.find(goal.id);
+    if (it != impl_->status_.end() && it->second.client_id != impl_->config_.client_id) impl_->status_.erase(it);
+    impl_->results_.erase(goal.id);
   }
   msg::GoalRequest m = detail::ToIdl(goal, impl_->config_.service_name, impl_->config_.client_id);
   if (impl_->goal_w_->write(&m) != true) throw std::runtime_error("goal write failed");

@@ -279,20 +279,20 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.goals_rejected;
   };
+  bool duplicate = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = records_.find(m.goal_id());
-    if (it != records_.end()) {
-      if (it->second->client_id == client) {  // a re-delivery: the original answer stands
-        std::lock_guard<std::mutex> slock(stats_mutex_);
-        ++stats_.ignored_samples;
-        return;
-      }
-    }
-    if (it != records_.end()) {
-      reject(ReasonCode::kDuplicateGoalId, "goal_id: already used by another client");
+    if (it != records_.end() && it->second->client_id == client) {  // a re-delivery: the original answer stands
+      std::lock_guard<std::mutex> slock(stats_mutex_);
+      ++stats_.ignored_samples;
       return;
     }
+    duplicate = it != records_.end();
+  }
+  if (duplicate) {
+    reject(ReasonCode::kDuplicateGoalId, "goal_id: already used by another client");
+    return;
   }
   detail::ValidGoal goal;
   if (auto why = detail::ValidateGoal(m, limits_, &goal)) {

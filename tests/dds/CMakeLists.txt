@@ -1,0 +1,21 @@
+# DDS integration tests over real Fast DDS (own domain per process).
+if(TARGET tactex_dds AND TARGET tactex::scenes)
+  tactex_add_test(tactex_dds_protocol_test
+    SOURCES protocol_test.cpp
+    LIBS tactex::dds tactex::scenes TIMEOUT 600)
+  tactex_add_test(tactex_dds_robustness_test
+    SOURCES robustness_test.cpp
+    LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 600)
+  target_include_directories(tactex_dds_robustness_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
+  tactex_add_test(tactex_dds_unit_test
+    SOURCES conversion_test.cpp
+    LIBS tactex::dds tactex::idl)
+  target_include_directories(tactex_dds_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
+  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test)
+    foreach(p tactex_backend_stub tactex_backend_sim)
+      if(TARGET ${p})
+        add_dependencies(${t} ${p})
+      endif()
+    endforeach()
+  endforeach()
+endif()

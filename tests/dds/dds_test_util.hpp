@@ -1,0 +1,93 @@
+#pragma once
+// Shared fixture pieces: each test process gets its own domain (from its pid)
+// and unique service names, so ctest -j never cross-talks.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tactex/dds/exploration_client.hpp"
+#include "tactex/dds/exploration_service.hpp"
+#include "tactex/hal/object_spec.hpp"
+#include "tactex/scenes/scene.hpp"
+
+namespace tactex::dds::test {
+
+using namespace std::chrono_literals;
+inline constexpr auto kWait = std::chrono::milliseconds(60000);
+
+inline int TestDomain() { return 1 + static_cast<int>(getpid() % 200); }
+
+inline std::string UniqueName(const std::string& stem) {
+  static std::atomic<int> n{0};
+  return stem + "-" + std::to_string(getpid()) + "-" + std::to_string(n++);
+}
+
+inline ServiceConfig MakeConfig(const std::string& backend, int concurrent = 2, int queued = 4) {
+  ServiceConfig c;
+  c.service_name = UniqueName("svc");
+  c.domain_id = TestDomain();
+  c.backend = backend;
+  c.plugin_paths = {TACTEX_PLUGIN_BUILD_DIR};
+  c.backend_options_yaml = backend == "stub" ? "time_scale: 0" : "";
+  c.max_concurrent_goals = concurrent;
+  c.max_queued_goals = queued;
+  return c;
+}
+
+inline ClientConfig ClientFor(const ServiceConfig& s) {
+  ClientConfig c;
+  c.domain_id = s.domain_id;
+  c.service_name = s.service_name;
+  return c;
+}
+
+/// The paper's close sphere (r = 5 cm).
+inline GoalSpec SphereGoal(int steps) {
+  GoalSpec g;
+  const scenes::Scene s = scenes::LoadScene("sphere_r50_close");
+  g.object = s.object;
+  g.scene_name = s.name;
+  g.max_steps = steps;
+  return g;
+}
+
+/// Everything one client saw of its goals, in arrival order.
+struct Recorder {
+  std::mutex m;
+  std::map<GoalId, std::vector<GoalState>> states;
+  std::map<GoalId, std::vector<std::uint32_t>> chunks;
+  std::map<GoalId, std::vector<exploration::ContactPoint>> points;
+  std::map<GoalId, std::vector<exploration::ReconfigurationEvent::Kind>> events;
+  std::map<GoalId, int> progress;
+  ClientCallbacks Callbacks() {
+    ClientCallbacks cb;
+    cb.on_status = [this](const GoalStatusInfo& s) {
+      std::lock_guard<std::mutex> l(m);
+      states[s.id].push_back(s.state);
+    };
+    cb.on_progress = [this](const GoalId& id, const exploration::ProgressSample&, std::uint64_t) {
+      std::lock_guard<std::mutex> l(m);
+      ++progress[id];
+    };
+    cb.on_cloud = [this](const GoalId& id, std::uint32_t seq, const std::vector<exploration::ContactPoint>& p) {
+      std::lock_guard<std::mutex> l(m);
+      chunks[id].push_back(seq);
+      points[id].insert(points[id].end(), p.begin(), p.end());
+    };
+    cb.on_event = [this](const GoalId& id, const exploration::ReconfigurationEvent& e) {
+      std::lock_guard<std::mutex> l(m);
+      events[id].push_back(e.kind);
+    };
+    return cb;
+  }
+};
+
+}  // namespace tactex::dds::test

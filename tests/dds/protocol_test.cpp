@@ -1,0 +1,209 @@
+// Goal -> progress -> cloud -> result over real DDS, for both backends; the
+// backend swap; cancel; late joiners; concurrent goals.
+#include <cmath>
+#include <thread>
+
+#include "dds_test_util.hpp"
+
+namespace tactex::dds::test {
+namespace {
+
+// waits until pred() or the timeout, polling (no fixed sleeps as assertions)
+template <class Pred>
+bool Eventually(Pred pred, std::chrono::milliseconds timeout = kWait) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pred();
+}
+
+double MaxSurfaceDistance(const hal::ObjectSpec& o, const std::vector<exploration::ContactPoint>& cloud) {
+  double worst = 0.0;
+  for (const auto& c : cloud) worst = std::max(worst, std::fabs(hal::AnalyticSignedDistance(o, c.p_W)));
+  return worst;
+}
+
+struct RunLog {
+  std::vector<GoalState> states;
+  std::vector<std::uint32_t> chunks;
+  std::vector<exploration::ReconfigurationEvent::Kind> events;
+  int progress = 0;
+  GoalResult result;
+};
+
+RunLog RunGoal(const std::string& backend, const GoalSpec& goal) {
+  ServiceConfig cfg = MakeConfig(backend);
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  EXPECT_TRUE(client.WaitForService(kWait));
+  const GoalId id = client.SendGoal(goal);
+  auto st = client.WaitForEnd(id, kWait);
+  EXPECT_TRUE(st.has_value());
+  auto res = client.WaitForResult(id, kWait);
+  EXPECT_TRUE(res.has_value());
+  RunLog run;
+  if (!res) return run;
+  run.result = *res;
+  EXPECT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return rec.chunks[id].size() == res->cloud_chunks && rec.events[id].size() == res->events.size();
+  })) << "chunks or events missing";
+  std::lock_guard<std::mutex> l(rec.m);
+  run.states = rec.states[id];
+  run.chunks = rec.chunks[id];
+  run.events = rec.events[id];
+  run.progress = rec.progress[id];
+  return run;
+}
+
+class BackendFlow : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BackendFlow, GoalProgressCloudResult) {
+  const GoalSpec goal = SphereGoal(200);
+  const RunLog run = RunGoal(GetParam(), goal);
+  EXPECT_EQ(run.result.state, GoalState::kSucceeded) << run.result.message;
+  EXPECT_EQ(run.result.backend, GetParam());
+  EXPECT_EQ(run.result.steps, 200);
+  EXPECT_GT(run.progress, 0);
+  EXPECT_EQ(run.result.history.size(), 200u) << "one progress row per step in the result";
+  ASSERT_FALSE(run.result.cloud.empty());
+  EXPECT_EQ(static_cast<int>(run.result.cloud.size()), run.result.contacts);
+  // chunks numbered 0..n-1 without gaps, in order
+  for (std::size_t i = 0; i < run.chunks.size(); ++i) EXPECT_EQ(run.chunks[i], i);
+  EXPECT_LT(MaxSurfaceDistance(*goal.object, run.result.cloud), 0.01);
+  const std::vector<GoalState> expected{GoalState::kAccepted, GoalState::kExecuting, GoalState::kSucceeded};
+  EXPECT_EQ(run.states, expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, BackendFlow, ::testing::Values("stub", "sim"));
+
+// the service cannot tell which backend it drives: same protocol, cloud on the surface
+TEST(BackendSwap, SameProtocolSequenceForOdeAndStub) {
+  const GoalSpec goal = SphereGoal(250);
+  const RunLog sim = RunGoal("sim", goal);
+  const RunLog stub = RunGoal("stub", goal);
+  EXPECT_EQ(sim.states, stub.states);
+  for (const RunLog* r : {&sim, &stub}) {
+    EXPECT_EQ(r->result.state, GoalState::kSucceeded);
+    EXPECT_EQ(r->chunks.size(), r->result.cloud_chunks);
+    for (std::size_t i = 0; i < r->chunks.size(); ++i) EXPECT_EQ(r->chunks[i], i);
+    // events pair up: every start is followed by its end (or a large one)
+    using K = exploration::ReconfigurationEvent::Kind;
+    for (std::size_t i = 0; i + 1 < r->events.size(); ++i) {
+      if (r->events[i] == K::kSmallStart) EXPECT_TRUE(r->events[i + 1] == K::kSmallEnd || r->events[i + 1] == K::kLargeStart);
+      if (r->events[i] == K::kLargeStart) EXPECT_EQ(r->events[i + 1], K::kLargeEnd);
+    }
+    ASSERT_FALSE(r->result.cloud.empty());
+    EXPECT_LT(MaxSurfaceDistance(*goal.object, r->result.cloud), 0.01);
+  }
+  EXPECT_TRUE(sim.result.has_quality);
+}
+
+TEST(Protocol, CancelMidRunEndsCanceledWithPartialCloud) {
+  ServiceConfig cfg = MakeConfig("stub");
+  cfg.backend_options_yaml = "time_scale: 0.5";  // 20 ms per step: time to cancel
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const GoalId id = client.SendGoal(SphereGoal(3000));
+  ASSERT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return !rec.points[id].empty();
+  })) << "no contacts before the cancel";
+  client.Cancel(id);
+  auto st = client.WaitForEnd(id, kWait);
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->state, GoalState::kCanceled);
+  auto res = client.WaitForResult(id, kWait);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->state, GoalState::kCanceled);
+  EXPECT_LT(res->steps, 3000);
+  EXPECT_FALSE(res->cloud.empty());
+  std::lock_guard<std::mutex> l(rec.m);
+  const auto& s = rec.states[id];
+  EXPECT_NE(std::find(s.begin(), s.end(), GoalState::kCanceling), s.end());
+  EXPECT_EQ(s.back(), GoalState::kCanceled);
+}
+
+TEST(Protocol, CancelAllOfClient) {
+  ServiceConfig cfg = MakeConfig("stub", 1, 4);
+  cfg.backend_options_yaml = "time_scale: 0.5";
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const GoalId a = client.SendGoal(SphereGoal(3000));
+  const GoalId b = client.SendGoal(SphereGoal(3000));  // queued behind a
+  ASSERT_TRUE(Eventually([&] {
+    auto s = client.GetStatus(b, 10ms);
+    return s && s->state == GoalState::kAccepted;
+  }));
+  client.CancelAll();
+  for (const GoalId& id : {a, b}) {
+    auto st = client.WaitForEnd(id, kWait);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GoalState::kCanceled);
+  }
+}
+
+TEST(Protocol, LateJoinerGetsFinalStatusAndResultTwice) {
+  ServiceConfig cfg = MakeConfig("stub");
+  ExplorationService service(cfg);
+  service.Start();
+  GoalId id;
+  std::size_t points = 0;
+  {
+    ExplorationClient client(ClientFor(cfg));
+    ASSERT_TRUE(client.WaitForService(kWait));
+    id = client.SendGoal(SphereGoal(150));
+    auto res = client.WaitForResult(id, kWait);
+    ASSERT_TRUE(res);
+    points = res->cloud.size();
+  }
+  for (int i = 0; i < 2; ++i) {  // the result can be read more than once
+    ExplorationClient late(ClientFor(cfg));
+    ASSERT_TRUE(late.WaitForService(kWait));
+    auto st = late.GetStatus(id, kWait);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GoalState::kSucceeded);
+    auto res = late.WaitForResult(id, kWait);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->cloud.size(), points);
+  }
+}
+
+TEST(Protocol, TwoConcurrentGoalsCompleteWithTheirOwnClouds) {
+  ServiceConfig cfg = MakeConfig("stub", 2, 0);
+  cfg.backend_options_yaml = "time_scale: 0.1";
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+  GoalSpec big = SphereGoal(400);
+  GoalSpec small;
+  const scenes::Scene s = scenes::LoadScene("sphere_r32_close");
+  small.object = s.object;
+  small.scene_name = s.name;
+  small.max_steps = 400;
+  const GoalId a = client.SendGoal(big), b = client.SendGoal(small);
+  auto ra = client.WaitForResult(a, kWait), rb = client.WaitForResult(b, kWait);
+  ASSERT_TRUE(ra && rb);
+  EXPECT_EQ(ra->state, GoalState::kSucceeded);
+  EXPECT_EQ(rb->state, GoalState::kSucceeded);
+  ASSERT_FALSE(ra->cloud.empty());
+  ASSERT_FALSE(rb->cloud.empty());
+  EXPECT_LT(MaxSurfaceDistance(*big.object, ra->cloud), 0.01);
+  EXPECT_LT(MaxSurfaceDistance(*small.object, rb->cloud), 0.01);
+  EXPECT_EQ(ra->scene_name, "sphere_r50_close");
+  EXPECT_EQ(rb->scene_name, "sphere_r32_close");
+}
+
+}  // namespace
+}  // namespace tactex::dds::test
