@@ -4,9 +4,28 @@
      validated service config (max goals, retention). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- same host: shared memory with segments large enough for a whole
+         result (10^5 points = 3.2 MB) in few fragments; other hosts: UDPv4 -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>tactex_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>33554432</segment_size>
+        <maxMessageSize>4194304</maxMessageSize>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>tactex_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="tactex_participant">
       <rtps>
         <name>tactex</name>
+        <userTransports>
+          <transport_id>tactex_shm</transport_id>
+          <transport_id>tactex_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

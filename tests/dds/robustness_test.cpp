@@ -111,16 +111,29 @@ TEST(Robustness, FullQueueRejectsExplicitly) {
   service.Start();
   ExplorationClient client(ClientFor(cfg));
   ASSERT_TRUE(client.WaitForService(kWait));
-  const GoalId running = client.SendGoal(SphereGoal(3000));
-  const GoalId queued = client.SendGoal(SphereGoal(3000));
-  const GoalId third = client.SendGoal(SphereGoal(3000));
-  auto st = client.WaitForEnd(third, kWait);
-  ASSERT_TRUE(st);
-  EXPECT_EQ(st->state, GoalState::kRejected);
-  EXPECT_EQ(st->code, ReasonCode::kQueueFull) << st->message;
+  // goals are distinct instances: the service may take them in any order
+  const std::vector<GoalId> ids = {client.SendGoal(SphereGoal(3000)), client.SendGoal(SphereGoal(3000)),
+                                   client.SendGoal(SphereGoal(3000))};
+  int rejected = -1;
+  ASSERT_TRUE(Eventually([&] {
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      auto st = client.GetStatus(ids[i], 1ms);
+      if (st && st->state == GoalState::kRejected) {
+        EXPECT_EQ(st->code, ReasonCode::kQueueFull) << st->message;
+        rejected = i;
+        ++n;
+      }
+    }
+    return n == 1;
+  }));
   client.CancelAll();
-  EXPECT_EQ(client.WaitForEnd(running, kWait)->state, GoalState::kCanceled);
-  EXPECT_EQ(client.WaitForEnd(queued, kWait)->state, GoalState::kCanceled);
+  for (int i = 0; i < 3; ++i) {
+    if (i == rejected) continue;
+    auto st = client.WaitForEnd(ids[i], kWait);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GoalState::kCanceled);
+  }
 }
 
 // writes arbitrary bytes under the GoalRequest type name

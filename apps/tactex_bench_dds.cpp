@@ -1,0 +1,168 @@
+// tactex_bench_dds: figures of the DDS service on one host (docs/BENCHMARKS.md).
+//  1. progress latency service -> client (CLOCK_MONOTONIC stamp in the sample)
+//  2. time to deliver a 10^5-point result sample (write -> taken by a reader)
+//  3. control-loop step time with and without a stalled subscriber
+// Intraprocess delivery is switched off so samples cross the shared-memory
+// transport as between two processes.
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include "dds_participant.hpp"
+#include "tactex/dds/exploration_client.hpp"
+#include "tactex/dds/exploration_service.hpp"
+
+namespace tdds = tactex::dds;
+namespace msg = tactex::msg;
+namespace exploration = tactex::exploration;
+namespace hal = tactex::hal;
+using namespace std::chrono_literals;
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+std::uint64_t NowNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
+}
+
+double Pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+tdds::ServiceConfig Config(int domain, const std::string& name, const std::string& options) {
+  tdds::ServiceConfig c;
+  c.domain_id = domain;
+  c.service_name = name;
+  c.backend = "stub";
+  c.backend_options_yaml = options;
+  return c;
+}
+
+tdds::GoalSpec Sphere(int steps) {
+  tdds::GoalSpec g;
+  hal::ObjectSpec o;
+  o.radius = 0.05;
+  o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  g.object = o;
+  g.max_steps = steps;
+  return g;
+}
+
+void ProgressLatency(int domain) {
+  tdds::ExplorationService service(Config(domain, "bench-latency", "time_scale: 0.125"));
+  service.Start();
+  std::mutex m;
+  std::vector<double> lat_us;
+  tdds::ClientCallbacks cb;
+  cb.on_progress = [&](const tdds::GoalId&, const exploration::ProgressSample&, std::uint64_t stamp) {
+    const double us = (NowNs() - stamp) * 1e-3;
+    std::lock_guard<std::mutex> l(m);
+    lat_us.push_back(us);
+  };
+  tdds::ExplorationClient client({domain, "bench-latency", "", ""}, cb);
+  client.WaitForService(20s);
+  const auto id = client.SendGoal(Sphere(2000));
+  client.WaitForEnd(id, 600s);
+  std::lock_guard<std::mutex> l(m);
+  std::printf("progress latency: %zu samples, p50 %.1f us, p99 %.1f us, max %.1f us\n", lat_us.size(),
+              Pct(lat_us, 0.5), Pct(lat_us, 0.99), Pct(lat_us, 1.0));
+}
+
+void BigResult(int domain) {
+  tdds::detail::Participant pub(domain, tdds::DefaultQosProfileFile(), "bench-pub");
+  tdds::detail::Participant sub(domain, tdds::DefaultQosProfileFile(), "bench-sub");
+  const std::string topic = "tactex/bench/result";
+  fdds::DataWriter* w = pub.Writer<msg::ResultPubSubType>(topic, "result_writer");
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t got_ns = 0;
+  std::size_t got_points = 0;
+  tdds::detail::NotifyListener listener([&](fdds::DataReader* r) {
+    msg::Result res;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&res, &info) == tdds::detail::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> l(m);
+      got_ns = NowNs();
+      got_points = res.cloud().size();
+      cv.notify_all();
+    }
+  });
+  sub.Reader<msg::ResultPubSubType>(topic, "result_reader", &listener);
+  while (tdds::detail::MatchedReaders(w) == 0) std::this_thread::sleep_for(10ms);
+  msg::Result res;
+  res.cloud().resize(100000);
+  for (std::size_t i = 0; i < res.cloud().size(); ++i) res.cloud()[i].x(static_cast<float>(i));
+  std::vector<double> ms;
+  for (int rep = 0; rep < 20; ++rep) {
+    res.goal_id()[0] = static_cast<std::uint8_t>(rep);
+    std::unique_lock<std::mutex> l(m);
+    got_ns = 0;
+    l.unlock();
+    const std::uint64_t t0 = NowNs();
+    w->write(&res);
+    l.lock();
+    cv.wait_for(l, 10s, [&] { return got_ns != 0; });
+    if (got_ns) ms.push_back((got_ns - t0) * 1e-6);
+  }
+  std::printf("10^5-point result (%zu points, %.1f MB): p50 %.2f ms, max %.2f ms over %zu runs\n", got_points,
+              100000 * 32 / 1e6, Pct(ms, 0.5), Pct(ms, 1.0), ms.size());
+}
+
+void StalledSubscriber(int domain) {
+  const std::string name = "bench-stall";
+  tdds::ExplorationService service(Config(domain, name, "time_scale: 0"));
+  service.Start();
+  tdds::ExplorationClient client({domain, name, "", ""});
+  client.WaitForService(20s);
+  auto run = [&] {
+    const auto id = client.SendGoal(Sphere(1500));
+    return client.WaitForResult(id, 600s).value_or(tdds::GoalResult{});
+  };
+  run();  // warm-up
+  const tdds::GoalResult free_run = run();
+  tdds::detail::Participant stalled(domain, tdds::DefaultQosProfileFile(), "stalled");
+  auto stall = [](fdds::DataReaderQos& q) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.resource_limits().max_samples = 1;
+    q.resource_limits().max_instances = 1;
+    q.resource_limits().max_samples_per_instance = 1;
+  };
+  using tdds::detail::TopicName;
+  stalled.Reader<msg::CloudChunkPubSubType>(TopicName(name, "cloud"), "cloud_reader", nullptr, stall);
+  stalled.Reader<msg::ProgressPubSubType>(TopicName(name, "progress"), "progress_reader", nullptr, stall);
+  stalled.Reader<msg::ReconfigurationEventPubSubType>(TopicName(name, "events"), "event_reader", nullptr, stall);
+  stalled.Reader<msg::GoalStatusPubSubType>(TopicName(name, "status"), "status_reader", nullptr, stall);
+  stalled.Reader<msg::ResultPubSubType>(TopicName(name, "result"), "result_reader", nullptr, stall);
+  std::this_thread::sleep_for(1s);
+  const tdds::GoalResult stalled_run = run();
+  std::printf("control-loop step (stub, unpaced, %d steps): free %.1f us mean, stalled subscriber %.1f us mean"
+              " (goal wall time %.3f s vs %.3f s)\n",
+              free_run.steps, free_run.loop_step_mean_us, stalled_run.loop_step_mean_us, free_run.wall_time_s,
+              stalled_run.wall_time_s);
+}
+
+}  // namespace
+
+int main() {
+  eprosima::fastrtps::LibrarySettingsAttributes lib;
+  lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  const int domain = 1 + static_cast<int>(getpid() % 200);
+  ProgressLatency(domain);
+  BigResult(domain);
+  StalledSubscriber(domain);
+  return 0;
+}
