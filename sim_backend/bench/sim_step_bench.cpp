@@ -1,6 +1,7 @@
 // One control period (T = 0.04 s, all physics substeps) of the full arm + hand
 // pressing onto an object, through the backend's Advance().
 //   ninja -C build-sim tactex_bench_sim && build-sim/sim_backend/tactex_bench_sim
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -91,12 +92,21 @@ void Run(benchmark::State& state, const std::string& scene, const std::string& o
 void BM_SimControlPeriod_Sphere(benchmark::State& s) { Run(s, "sphere_r50_close", ""); }
 void BM_SimControlPeriod_Cylinder(benchmark::State& s) { Run(s, "cylinder_r30_l90_close_horizontal", ""); }
 void BM_SimControlPeriod_ReceiverMesh(benchmark::State& s) { Run(s, "receiver_close_horizontal", ""); }
-void BM_SimControlPeriod_Sphere_Substeps40(benchmark::State& s) { Run(s, "sphere_r50_close", "substeps: 40"); }
+void BM_SimControlPeriod_Sphere_Quickstep10(benchmark::State& s) {
+  Run(s, "sphere_r50_close", "{solver: quickstep, substeps: 10}");
+}
+void BM_SimControlPeriod_Sphere_Direct2(benchmark::State& s) { Run(s, "sphere_r50_close", "substeps: 2"); }
 
+void BM_SimControlPeriod_Sphere_Opts(benchmark::State& s) {
+  const char* o = std::getenv("TACTEX_SIM_OPTIONS");
+  Run(s, "sphere_r50_close", o ? o : "");
+}
+BENCHMARK(BM_SimControlPeriod_Sphere_Opts)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Sphere)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Cylinder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_ReceiverMesh)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SimControlPeriod_Sphere_Substeps40)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimControlPeriod_Sphere_Quickstep10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimControlPeriod_Sphere_Direct2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -69,6 +69,8 @@ PadSensorParams ParsePad(const YAML::Node& n, const std::string& prefix, PadSens
 
 void ParseTop(Reader& r, SimParams* p) {
   r.Get("substeps", &p->substeps);
+  r.Get("solver", &p->solver);
+  r.Get("joint_projection", &p->joint_projection);
   r.Get("solver_iterations", &p->solver_iterations);
   r.Get("sor", &p->sor);
   r.Get("erp", &p->erp);
@@ -103,6 +105,8 @@ void PadSensorParams::Validate(const std::string& prefix) const {
 
 void SimParams::Validate() const {
   Range(substeps, 1, 10000, "substeps");
+  if (solver != "direct" && solver != "quickstep")
+    throw std::invalid_argument("sim backend option 'solver' = '" + solver + "' must be 'direct' or 'quickstep'");
   Range(solver_iterations, 1, 1000, "solver_iterations");
   Range(sor, 0.0, 2.0, "sor", true);
   Range(erp, 0.0, 1.0, "erp");

@@ -17,9 +17,13 @@ struct PadSensorParams {
 /// Every field has a default; unknown keys are refused.
 struct SimParams {
   // time stepping
-  int substeps = 10;              ///< physics steps per control period, [1, 10000]
-  int solver_iterations = 20;     ///< dWorldQuickStep iterations, [1, 1000]
+  int substeps = 1;               ///< physics steps per control period, [1, 10000] (quickstep needs ~10)
+  std::string solver = "direct";     ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
+  int solver_iterations = 20;     ///< dWorldQuickStep iterations (quickstep only), [1, 1000]
   double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
+  bool joint_projection = true;   ///< direct solver: after each substep put every body back onto its
+                                  ///< joint chain (poses, velocities from the joint coordinates);
+                                  ///< ignored by quickstep
   // constraint softness (world)
   double erp = 0.2;               ///< joint error reduction parameter, [0, 1]
   double cfm = 1e-7;              ///< joint constraint force mixing, [0, 1]

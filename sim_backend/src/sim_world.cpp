@@ -102,9 +102,13 @@ hal::Status SimWorld::Substep(int k) {
   // quickstep reorders constraints with ODE's process-wide random generator:
   // each world carries its own seed so results do not depend on other worlds
   dRandSetSeed(rand_seed_);
-  dWorldQuickStep(world_, dt_);
+  if (params_.solver == "direct") dWorldStep(world_, dt_);
+  else dWorldQuickStep(world_, dt_);
   rand_seed_ = dRandGetSeed();
   dJointGroupEmpty(contacts_);
+  // quickstep's unconverged velocities do not survive the projection (it then
+  // feeds energy into the arm): only the direct solver's nearly exact ones are projected
+  if (params_.joint_projection && params_.solver == "direct") ProjectJoints();
   std::vector<std::string> msgs = OdeContext::TakeMessages();
   if (!msgs.empty() && params_.fault_on_ode_message) fault_ = msgs.front();
   if (fault_.empty()) fault_ = CheckBodies();

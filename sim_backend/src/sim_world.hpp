@@ -29,6 +29,11 @@ struct JointRec {
   bool hinge = true;       ///< false: slider (prismatic)
   double q_offset = 0.0;   ///< URDF position at build time (ODE reads 0 there)
   dJointFeedback feedback{};
+  // the rigid chain at ODE's zero, for the joint projection (parent body frame,
+  // the world for a static parent)
+  int parent_body = -1, child_body = -1;
+  Eigen::Isometry3d X_PC0 = Eigen::Isometry3d::Identity();  ///< child body pose at q = 0
+  Eigen::Vector3d anchor_P = Eigen::Vector3d::Zero(), axis_P = Eigen::Vector3d::UnitZ();
 };
 
 /// What a geom is, stored as its user data for the near callback.
@@ -82,6 +87,9 @@ class SimWorld {
   int num_bodies() const { return static_cast<int>(bodies_.size()); }
   /// Contact joints created in the last physics substep.
   int num_contacts() const { return num_contacts_; }
+  /// Largest constraint violation of the joints now: for a hinge the distance
+  /// between its anchor on the child and on the parent body [m] (diagnostics).
+  double MaxJointSeparation() const;
 
   Actuators& actuators() { return actuators_; }
   const hal::HandDescription& hand() const { return *hand_; }
@@ -100,6 +108,7 @@ class SimWorld {
   void RecordPadContact(int body, const Eigen::Vector3d& p_W);
   std::string CheckBodies() const;
   hal::Status Substep(int k);
+  void ProjectJoints();
 
   OdeContext ode_;  // first member: ODE initialised before, closed after everything else
   std::shared_ptr<const hal::HandDescription> hand_;
@@ -132,6 +141,7 @@ class SimWorld {
   int num_contacts_ = 0;
   unsigned long rand_seed_ = 0;  // this world's state of ODE's global dRand
   std::vector<dContact> contact_buf_;
+  std::vector<double> proj_q_, proj_qd_;  // scratch of ProjectJoints
   Actuators actuators_;
 };
 

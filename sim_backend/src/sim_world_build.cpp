@@ -124,6 +124,13 @@ void WorldBuilder::BuildJoints(SimWorld& w, const std::vector<Eigen::Isometry3d>
       dJointSetSliderParam(rec.id, dParamLoStop, j.lower);
       dJointSetSliderParam(rec.id, dParamHiStop, j.upper);
     }
+    // the chain's rigid geometry at ODE's zero (bodies are at q = 0 here)
+    const Eigen::Isometry3d X_WP = pb >= 0 ? BodyPose(w.bodies_[pb]) : Eigen::Isometry3d::Identity();
+    rec.parent_body = pb;
+    rec.child_body = cb;
+    rec.X_PC0 = X_WP.inverse() * BodyPose(w.bodies_[cb]);
+    rec.anchor_P = X_WP.inverse() * o;
+    rec.axis_P = X_WP.linear().transpose() * a;
     w.joint_rec_of_[ji] = static_cast<int>(w.joints_.size());
     if (j.dof_index >= 0) w.dof_joint_rec_[j.dof_index] = static_cast<int>(w.joints_.size());
     w.joints_.push_back(rec);

@@ -1,4 +1,6 @@
 // Reading the state of the world (joints, link poses, RCPs).
+#include <algorithm>
+
 #include "ode_util.hpp"
 #include "sim_world.hpp"
 
@@ -28,6 +30,65 @@ void SimWorld::ReadJoints(Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::Vector
       dJointGetSliderAxis(r.id, a);
       (*effort)[i] = ToEigen(a).dot(ToEigen(f.f1));
     }
+  }
+}
+
+double SimWorld::MaxJointSeparation() const {
+  double worst = 0.0;
+  for (const JointRec& r : joints_) {
+    if (!r.hinge) continue;
+    dVector3 a1, a2;
+    dJointGetHingeAnchor(r.id, a1);
+    dJointGetHingeAnchor2(r.id, a2);
+    worst = std::max(worst, (ToEigen(a1) - ToEigen(a2)).norm());
+  }
+  return worst;
+}
+
+void SimWorld::ProjectJoints() {
+  // joint coordinates of the solver's (slightly violated) state ...
+  const size_t n = joints_.size();
+  std::vector<double>& q = proj_q_;
+  std::vector<double>& qd = proj_qd_;
+  q.resize(n);
+  qd.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const JointRec& r = joints_[k];
+    q[k] = r.hinge ? dJointGetHingeAngle(r.id) : dJointGetSliderPosition(r.id);
+    qd[k] = r.hinge ? dJointGetHingeAngleRate(r.id) : dJointGetSliderPositionRate(r.id);
+  }
+  // ... rebuild the tree from the root outward (joints_ is in topological order):
+  // each child exactly where its joint puts it, with the chain's velocity
+  for (size_t k = 0; k < n; ++k) {
+    const JointRec& r = joints_[k];
+    Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d v_P = Eigen::Vector3d::Zero(), w_P = Eigen::Vector3d::Zero();
+    if (r.parent_body >= 0) {
+      dBodyID p = bodies_[r.parent_body];
+      X_WP = BodyPose(p);
+      v_P = ToEigen(dBodyGetLinearVel(p));
+      w_P = ToEigen(dBodyGetAngularVel(p));
+    }
+    Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // the joint's motion in the parent frame
+    if (r.hinge) {
+      X_PJ.linear() = Eigen::AngleAxisd(q[k], r.axis_P).toRotationMatrix();
+      X_PJ.translation() = r.anchor_P - X_PJ.linear() * r.anchor_P;
+    } else {
+      X_PJ.translation() = q[k] * r.axis_P;
+    }
+    const Eigen::Isometry3d X_WC = X_WP * X_PJ * r.X_PC0;
+    const Eigen::Vector3d a_W = X_WP.linear() * r.axis_P, c_W = X_WC.translation();
+    Eigen::Vector3d w_C = w_P, v_C = v_P + w_P.cross(c_W - X_WP.translation());
+    if (r.hinge) {
+      w_C += qd[k] * a_W;
+      v_C += (qd[k] * a_W).cross(c_W - X_WP * r.anchor_P);
+    } else {
+      v_C += qd[k] * a_W;
+    }
+    dBodyID c = bodies_[r.child_body];
+    SetBodyPose(c, X_WC);
+    dBodySetLinearVel(c, v_C.x(), v_C.y(), v_C.z());
+    dBodySetAngularVel(c, w_C.x(), w_C.y(), w_C.z());
   }
 }
 
