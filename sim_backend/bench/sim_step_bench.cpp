@@ -95,7 +95,7 @@ void BM_SimControlPeriod_ReceiverMesh(benchmark::State& s) { Run(s, "receiver_cl
 void BM_SimControlPeriod_Sphere_Quickstep10(benchmark::State& s) {
   Run(s, "sphere_r50_close", "{solver: quickstep, substeps: 10}");
 }
-void BM_SimControlPeriod_Sphere_Direct2(benchmark::State& s) { Run(s, "sphere_r50_close", "substeps: 2"); }
+void BM_SimControlPeriod_Sphere_Direct2(benchmark::State& s) { Run(s, "sphere_r50_close", "{solver: direct, substeps: 2}"); }
 
 void BM_SimControlPeriod_Sphere_Opts(benchmark::State& s) {
   const char* o = std::getenv("TACTEX_SIM_OPTIONS");

@@ -17,8 +17,8 @@ struct PadSensorParams {
 /// Every field has a default; unknown keys are refused.
 struct SimParams {
   // time stepping
-  int substeps = 1;               ///< physics steps per control period, [1, 10000] (quickstep needs ~10)
-  std::string solver = "direct";     ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
+  int substeps = 10;              ///< physics steps per control period, [1, 10000]
+  std::string solver = "quickstep";  ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
   int solver_iterations = 20;     ///< dWorldQuickStep iterations (quickstep only), [1, 1000]
   double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
   bool joint_projection = true;   ///< direct solver: after each substep put every body back onto its

@@ -81,6 +81,10 @@ ChainStats Explore(const std::string& options, int periods, double rcp_force = 1
   return st;
 }
 
+// the opt-in direct solver with the joint projection (not the default: at one
+// 40 ms step it faults in full explorations, see sim_backend/README.md)
+constexpr const char* kDirect = "{solver: direct, substeps: 1}";
+
 void Print(const char* what, const ChainStats& s) {
   std::printf("%s: max hinge separation %.3f mm, max fingertip FK error %.3f mm (TCP %.3f mm), "
               "periods > 2 mm %d, max pads in contact %d\n",
@@ -89,7 +93,7 @@ void Print(const char* what, const ChainStats& s) {
 }
 
 TEST(JointChains, StayTogetherWhileFingertipsPushIntoASphereAt10N) {
-  const ChainStats s = Explore(Options(""), 300);
+  const ChainStats s = Explore(Options(kDirect), 300);
   ASSERT_TRUE(s.ok);
   Print("10 N", s);
   EXPECT_GE(s.max_pads_in_contact, 3) << "the scenario must press fingertips onto the sphere";
@@ -99,7 +103,7 @@ TEST(JointChains, StayTogetherWhileFingertipsPushIntoASphereAt10N) {
 }
 
 TEST(JointChains, StayTogetherAtTheActuatorLimitOf50N) {
-  const ChainStats s = Explore(Options(""), 150, 50.0);
+  const ChainStats s = Explore(Options(kDirect), 150, 50.0);
   ASSERT_TRUE(s.ok);
   Print("50 N", s);
   EXPECT_LT(s.max_separation, 0.005);
@@ -113,8 +117,8 @@ namespace tactex::sim {
 namespace {
 
 TEST(JointChains, WithoutTheDirectSolverTheChainsStretch) {
-  // the former default (quickstep 10 x 20, no projection): documents the problem
-  const ChainStats s = Explore("{solver: quickstep, substeps: 10}", 300);
+  // the default (quickstep 10 x 20, no projection): documents the open problem
+  const ChainStats s = Explore("", 300);
   ASSERT_TRUE(s.ok);
   Print("quickstep 10 x 20, 10 N", s);
   EXPECT_GT(s.max_fk_error, 0.002);
