@@ -92,9 +92,7 @@ void Run(benchmark::State& state, const std::string& scene, const std::string& o
 void BM_SimControlPeriod_Sphere(benchmark::State& s) { Run(s, "sphere_r50_close", ""); }
 void BM_SimControlPeriod_Cylinder(benchmark::State& s) { Run(s, "cylinder_r30_l90_close_horizontal", ""); }
 void BM_SimControlPeriod_ReceiverMesh(benchmark::State& s) { Run(s, "receiver_close_horizontal", ""); }
-void BM_SimControlPeriod_Sphere_Quickstep10(benchmark::State& s) {
-  Run(s, "sphere_r50_close", "{solver: quickstep, substeps: 10}");
-}
+void BM_SimControlPeriod_Sphere_Substeps40(benchmark::State& s) { Run(s, "sphere_r50_close", "substeps: 40"); }
 void BM_SimControlPeriod_Sphere_Direct2(benchmark::State& s) { Run(s, "sphere_r50_close", "{solver: direct, substeps: 2}"); }
 
 void BM_SimControlPeriod_Sphere_Opts(benchmark::State& s) {
@@ -105,7 +103,7 @@ BENCHMARK(BM_SimControlPeriod_Sphere_Opts)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Sphere)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Cylinder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_ReceiverMesh)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SimControlPeriod_Sphere_Quickstep10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimControlPeriod_Sphere_Substeps40)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Sphere_Direct2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
