@@ -16,6 +16,7 @@
 
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
+#include "tactex/exploration/params.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
 
@@ -77,9 +78,15 @@ class ProgressBar {
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::string& backend,
             const std::string& config_file, int steps, const std::string& out_dir,
-            const std::vector<std::string>& params, double timeout_s, bool verbose) {
+            const std::vector<std::string>& params, double timeout_s, bool verbose, const std::string& strategy,
+            bool quiet) {
   dds::GoalSpec goal = cli::MakeGoal(obj);
   goal.max_steps = steps;
+  exploration::Strategy strat = exploration::Strategy::kPotentialField;
+  if (!exploration::ParseStrategy(strategy, &strat)) {
+    throw std::invalid_argument("--strategy '" + strategy + "' is not one of field, naive");
+  }
+  if (strat != exploration::Strategy::kPotentialField) goal.params.emplace_back("strategy", static_cast<int>(strat));
   for (const std::string& p : params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("--param wants NAME=VALUE, got '" + p + "'");
@@ -102,7 +109,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
     if (steps <= 0) goal.max_steps = cfg.default_steps;
   }
   const int budget = goal.max_steps > 0 ? goal.max_steps : 2500;
-  ProgressBar bar(budget, true);
+  ProgressBar bar(budget, !quiet);
   std::mutex m;
   std::set<std::uint32_t> chunks;
   dds::GoalId id{};
@@ -161,6 +168,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
   info.scene = goal.scene_name;
   info.service = conn.service;
   info.local = local;
+  info.strategy = exploration::StrategyName(strat);
+  info.object = goal.object;
+  info.params = goal.params;
   {
     std::lock_guard<std::mutex> lock(m);
     info.chunks_received = static_cast<std::uint32_t>(chunks.size());
@@ -256,8 +266,12 @@ int main(int argc, char** argv) {
   explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE");
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
   explore->add_option("--out", out_dir, "output folder")->required();
-  bool verbose = false;
+  bool verbose = false, quiet = false;
+  std::string strategy = "field";
   explore->add_flag("--verbose", verbose, "log the --local service");
+  explore->add_flag("--quiet", quiet, "no live progress bar");
+  explore->add_option("--strategy", strategy, "field (the paper's potential field, default) or naive (baseline)")
+      ->check(CLI::IsMember({"field", "naive"}));
 
   auto* status = app.add_subcommand("status", "status (and result summary) of a goal");
   add_common(status);
@@ -275,13 +289,16 @@ int main(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "services on the domain");
   add_common(list);
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
+  bool scenes_json = false;
+  scenes->add_flag("--json", scenes_json, "as a JSON list with the paper's reference values");
   (void)quiet_log;
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*explore) {
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
-      return Explore(c, obj, local, backend, config_file, steps, out_dir, params, timeout_s, verbose);
+      return Explore(c, obj, local, backend, config_file, steps, out_dir, params, timeout_s, verbose, strategy,
+                     quiet);
     }
     if (*status) return Status(c, goal_id);
     if (*cancel) {
@@ -297,6 +314,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*scenes) {
+      if (scenes_json) {
+        std::cout << cli::ScenesJson() << "\n";
+        return 0;
+      }
       for (const auto& name : tactex::scenes::ListScenes()) {
         const auto s = tactex::scenes::LoadScene(name);
         std::cout << s.name << "  " << s.description << "\n";

@@ -24,7 +24,10 @@ dds::GoalSpec MakeGoal(const ObjectArgs& args);
 /// The counters of a run, for report.json.
 struct RunInfo {
   std::string backend, scene, service;
+  std::string strategy = "field";
   bool local = false;
+  std::optional<hal::ObjectSpec> object;  ///< the scene object, for plots
+  std::vector<std::pair<std::string, double>> params;  ///< overrides sent with the goal
   int attractive_initial = 0;
   std::uint32_t chunks_received = 0;
   bool chunks_complete = false;
@@ -32,6 +35,9 @@ struct RunInfo {
 
 /// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, report.json into
 /// dir (created). Returns the list of files written; throws on failure.
+/// The shipped scenes as a JSON list (name, description, paper values).
+std::string ScenesJson();
+
 std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalResult& r, const RunInfo& info);
 
 }  // namespace tactex::cli

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -5,7 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tactex/dds/param_overrides.hpp"
 #include "tactex/exploration/cloud_io.hpp"
+#include "tactex/exploration/params.hpp"
+#include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
 
 namespace tactex::cli {
@@ -36,6 +41,28 @@ void WriteEvents(const fs::path& p, const dds::GoalResult& r) {
         << e.nu_rcp << '\n';
 }
 
+nlohmann::json ObjectJson(const hal::ObjectSpec& o) {
+  const Eigen::Vector3d t = o.X_WO.translation();
+  // rpy with R = Rz(yaw) Ry(pitch) Rx(roll), as hal::PoseFromXyzRpy
+  const Eigen::Matrix3d R = o.X_WO.rotation();
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+  nlohmann::json j = {{"kind", hal::ObjectKindName(o.kind)}, {"pose", {t.x(), t.y(), t.z(), roll, pitch, yaw}}};
+  if (o.kind == hal::ObjectSpec::Kind::kBox) j["size"] = {o.size.x(), o.size.y(), o.size.z()};
+  if (o.kind != hal::ObjectSpec::Kind::kBox && o.kind != hal::ObjectSpec::Kind::kMesh) j["radius"] = o.radius;
+  if (o.kind == hal::ObjectSpec::Kind::kCylinder || o.kind == hal::ObjectSpec::Kind::kCapsule) j["length"] = o.length;
+  if (o.kind == hal::ObjectSpec::Kind::kMesh) j["mesh"] = o.mesh_path;
+  return j;
+}
+
+// the deadlock thresholds in force (defaults + this goal's overrides), for plots
+nlohmann::json ThresholdsJson(const RunInfo& info) {
+  exploration::ExplorationParams p;
+  dds::ApplyParamOverrides(info.params, &p);
+  return {{"nu_tcp_min", p.deadlock.nu_tcp_min}, {"nu_rcp_min", p.deadlock.nu_rcp_min},
+          {"nu_rcp2_min", p.deadlock.nu_rcp2_min}, {"nu_tcp_max", p.deadlock.nu_tcp_max}};
+}
+
 void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& info) {
   nlohmann::json j;
   j["goal_id"] = dds::ToString(r.id);
@@ -43,6 +70,9 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["scene"] = r.scene_name.empty() ? info.scene : r.scene_name;
   j["service"] = info.service;
   j["local"] = info.local;
+  j["strategy"] = info.strategy;
+  if (info.object) j["object"] = ObjectJson(*info.object);
+  j["thresholds"] = ThresholdsJson(info);
   j["final_state"] = dds::GoalStateName(r.state);
   j["reason"] = dds::ReasonCodeName(r.code);
   j["message"] = r.message;
@@ -69,6 +99,16 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
 }
 
 }  // namespace
+
+std::string ScenesJson() {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& name : scenes::ListScenes()) {
+    const scenes::Scene s = scenes::LoadScene(name);
+    list.push_back({{"name", s.name}, {"description", s.description}, {"object", ObjectJson(s.object)},
+                    {"paper_attractive", s.paper_attractive}, {"paper_reconfigurations", s.paper_reconfigurations}});
+  }
+  return list.dump(2);
+}
 
 std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalResult& r, const RunInfo& info) {
   const fs::path d(dir);

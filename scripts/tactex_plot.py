@@ -3,7 +3,7 @@
 
 usage: tactex_plot.py OUTDIR
 
-Reads OUTDIR/progress.csv, OUTDIR/events.csv, OUTDIR/cloud.ply (or .pcd, ASCII),
+Reads OUTDIR/progress.csv, OUTDIR/events.csv, OUTDIR/cloud.pcd,
 OUTDIR/attractive_remaining.csv and OUTDIR/report.json when present, and writes
 OUTDIR/progress.png (contacts and visited attractive sources per step),
 OUTDIR/reconfiguration.png (filtered nu_rcp, nu_tcp, thresholds, start/end
@@ -36,24 +36,37 @@ def column(rows, *names, cast=float):
     return None
 
 
+def read_pcd(path):
+    """x, y, z of a PCD file (ascii or binary, as PCL writes them)."""
+    with open(path, "rb") as f:
+        header = {}
+        while True:
+            line = f.readline()
+            if not line:
+                return np.zeros((0, 3))
+            parts = line.decode("latin-1").split()
+            if not parts or parts[0].startswith("#"):
+                continue
+            header[parts[0]] = parts[1:]
+            if parts[0] == "DATA":
+                break
+        fields, n = header["FIELDS"], int(header["POINTS"][0])
+        if header["DATA"][0] == "ascii":
+            rows = np.loadtxt(f, ndmin=2) if n else np.zeros((0, len(fields)))
+            return rows[:, [fields.index(c) for c in "xyz"]]
+        if header["DATA"][0] != "binary":
+            raise ValueError("%s: compressed PCD is not supported" % path)
+        kinds = {"F": "f", "U": "u", "I": "i"}
+        dtype = np.dtype([(name, "<%s%s" % (kinds[t], sz)) for name, t, sz in
+                          zip(fields, header["TYPE"], header["SIZE"])])
+        data = np.frombuffer(f.read(n * dtype.itemsize), dtype=dtype, count=n)
+        return np.stack([data["x"], data["y"], data["z"]], -1).astype(float)
+
+
 def read_points(outdir):
-    """Points of the contact cloud from an ASCII PLY or PCD file."""
-    for name in ("cloud.ply", "cloud.pcd"):
-        path = os.path.join(outdir, name)
-        if not os.path.exists(path):
-            continue
-        with open(path, "rb") as f:
-            raw = f.read()
-        text = raw.decode("latin-1")
-        if name.endswith(".ply") and "format ascii" in text[:400]:
-            header, body = text.split("end_header", 1)
-            n = next(int(l.split()[2]) for l in header.splitlines() if l.startswith("element vertex"))
-            rows = [l.split() for l in body.strip().splitlines()[:n]]
-            return np.array([[float(v) for v in r[:3]] for r in rows]) if rows else np.zeros((0, 3))
-        if name.endswith(".pcd") and "DATA ascii" in text[:1000]:
-            body = text.split("DATA ascii", 1)[1].strip().splitlines()
-            return np.array([[float(v) for v in l.split()[:3]] for l in body]) if body else np.zeros((0, 3))
-    return np.zeros((0, 3))
+    """Points of the contact cloud (cloud.pcd as written by tactex)."""
+    path = os.path.join(outdir, "cloud.pcd")
+    return read_pcd(path) if os.path.exists(path) else np.zeros((0, 3))
 
 
 def surface_points(obj):
@@ -159,7 +172,7 @@ def plot_cloud(outdir, report):
         ax.set_ylim(c[1] - r, c[1] + r)
         ax.set_zlim(c[2] - r, c[2] + r)
         ax.tick_params(labelsize=6)
-        if i == 0:
+        if i == 0 and (len(pts) or len(pa)):
             ax.legend(fontsize=7, loc="upper left")
     fig.suptitle("Final cloud: %d contacts, %d attractive sources left" % (len(pts), len(pa)))
     fig.tight_layout()

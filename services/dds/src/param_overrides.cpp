@@ -8,7 +8,7 @@ namespace tactex::dds {
 namespace {
 
 using exploration::ExplorationParams;
-enum class Kind { kReal, kInt, kBool };
+enum class Kind { kReal, kInt, kBool, kStrategy };
 
 struct Entry {
   const char* name;
@@ -39,6 +39,9 @@ const std::vector<Entry>& Table() {
       TX_REAL(init.standoff), TX_INT(init.move_steps), TX_INT(init.settle_steps), TX_INT(init.ik_iterations),
       TX_INT(termination.max_steps), TX_INT(termination.contact_target),
       TX_REAL(termination.coverage_target), TX_BOOL(termination.stop_when_exhausted),
+      // 0 = the paper's potential field, 1 = the naive baseline
+      Entry{"strategy", Kind::kStrategy,
+            [](ExplorationParams& p, double v) { p.strategy = static_cast<exploration::Strategy>(static_cast<int>(v)); }},
   };
   return kTable;
 }
@@ -56,6 +59,8 @@ void ApplyParamOverrides(const std::vector<std::pair<std::string, double>>& over
       throw std::invalid_argument("params." + name + ": must be an integer in [-1e9, 1e9]");
     if (found->kind == Kind::kBool && value != 0.0 && value != 1.0)
       throw std::invalid_argument("params." + name + ": must be 0 or 1");
+    if (found->kind == Kind::kStrategy && value != 0.0 && value != 1.0)
+      throw std::invalid_argument("params." + name + ": must be 0 (field) or 1 (naive)");
     found->set(*params, value);
   }
 }
