@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "tactex/hal/hardware_handle.hpp"
 
 namespace tactex::hal {
@@ -85,6 +87,23 @@ TEST_F(StubBackendTest, DroppedOutPadNeverReportsContact) {
   ASSERT_TRUE(hw_.ReadPads(&pads).ok());
   EXPECT_FALSE(pads[hand_->FindPad("index_pad")].in_contact);
   EXPECT_TRUE(pads[hand_->FindPad("middle_pad")].in_contact);
+}
+
+}  // namespace
+}  // namespace tactex::hal
+
+namespace tactex::hal {
+namespace {
+
+TEST_F(StubBackendTest, CyclesArePacedOnTheWallClock) {
+  // 25 Hz at time_scale 0.5: ten cycles take at least 10 * 0.04 * 0.5 s
+  ASSERT_TRUE(Configure("rate_hz: 25\ntime_scale: 0.5").ok());
+  ASSERT_TRUE(hw_.Activate().ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(hw_.Advance().ok());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(wall, 0.19);
+  EXPECT_NEAR(hw_.Now(), 0.4, 1e-9);
 }
 
 }  // namespace

@@ -1,0 +1,21 @@
+# end-to-end tests of the command-line programs
+set(_tactex $<TARGET_FILE:tactex>)
+add_test(NAME apps.scenes_lists_the_paper_scenes COMMAND ${_tactex} scenes)
+set_tests_properties(apps.scenes_lists_the_paper_scenes PROPERTIES
+  PASS_REGULAR_EXPRESSION "sphere_r50_close.*\n.*" )
+add_test(NAME apps.explore_rejects_a_negative_radius
+  COMMAND ${_tactex} explore --local --object sphere --radius -0.01 --out ${CMAKE_BINARY_DIR}/bad_radius)
+set_tests_properties(apps.explore_rejects_a_negative_radius PROPERTIES
+  PASS_REGULAR_EXPRESSION "object.radius = -0.010* is outside the allowed range")
+add_test(NAME apps.explore_rejects_an_unknown_parameter
+  COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --param field.warp=1 --out ${CMAKE_BINARY_DIR}/bad_param)
+set_tests_properties(apps.explore_rejects_an_unknown_parameter PROPERTIES
+  PASS_REGULAR_EXPRESSION "field.warp")
+add_test(NAME apps.explore_stub_writes_every_output
+  COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --steps 200 --quiet
+          --out ${CMAKE_BINARY_DIR}/stub_run)
+set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES
+  PASS_REGULAR_EXPRESSION "final state: SUCCEEDED.*report.json" TIMEOUT 300)
+add_test(NAME apps.experiments_smoke
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_smoke_test.py ${CMAKE_SOURCE_DIR} ${_tactex})
+set_tests_properties(apps.experiments_smoke PROPERTIES TIMEOUT 600)

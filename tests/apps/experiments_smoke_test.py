@@ -1,0 +1,35 @@
+#!/usr/bin/python3
+"""CI-sized end-to-end run of the experiments command: one scene, a small step
+budget, both strategies; every output file exists and parses, figures are PNGs."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+root, tactex = sys.argv[1], sys.argv[2]
+out = tempfile.mkdtemp(prefix="tactex-exp-")
+cmd = ["/usr/bin/python3", os.path.join(root, "scripts", "tactex_experiments.py"), "--out", out,
+       "--scenes", "sphere_r50_close", "--steps", "150", "--jobs", "2", "--tactex", tactex]
+subprocess.check_call(cmd)
+rows = json.load(open(os.path.join(out, "results.json")))
+assert [r["strategy"] for r in rows] == ["field", "naive"], rows
+assert "sphere_r50_close" in open(os.path.join(out, "results.md")).read()
+for strategy in ("field", "naive"):
+    d = os.path.join(out, strategy, "sphere_r50_close")
+    report = json.load(open(os.path.join(d, "report.json")))
+    assert report["final_state"] == "SUCCEEDED", report
+    assert report["steps"] == 150, report["steps"]
+    assert report["contacts"] > 0, report
+    assert 0.0 <= report["coverage_5mm"] <= 1.0
+    lines = open(os.path.join(d, "progress.csv")).read().splitlines()
+    assert lines[0].startswith("step,") and len(lines) == 151, len(lines)
+    assert open(os.path.join(d, "events.csv")).readline().startswith("step,")
+    for f in ("cloud.pcd", "cloud.ply"):
+        assert os.path.getsize(os.path.join(d, f)) > 100, f
+    for f in ("progress.png", "reconfiguration.png", "cloud.png"):
+        with open(os.path.join(d, f), "rb") as png:
+            head = png.read(8)
+        assert head == b"\x89PNG\r\n\x1a\n", f
+        assert os.path.getsize(os.path.join(d, f)) > 5000, f
+print("experiments smoke test ok:", out)
