@@ -1,5 +1,7 @@
 // Runs one exploration of a scene on a backend and prints its quality:
 //   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
+//   TACTEX_PARAMS="key=value,...": exploration parameter overrides
+//   TACTEX_SIM_OPTIONS="<yaml>": backend options (BackendConfig::options_yaml)
 // (a tuning and evaluation tool; the DDS apps are the product).
 #include <algorithm>
 #include <chrono>
@@ -159,6 +161,7 @@ int main(int argc, char** argv) {
   cfg.hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
   cfg.object = scene.object;
   if (backend == "stub") cfg.options_yaml = "time_scale: 0\n";
+  if (const char* o = std::getenv("TACTEX_SIM_OPTIONS")) cfg.options_yaml = o;
   if (!hw.Configure(cfg).ok() || !hw.Activate().ok()) return 1;
   exploration::ObjectEstimate est;
   if (scene.object.kind == hal::ObjectSpec::Kind::kMesh) {
