@@ -19,16 +19,13 @@ struct SimParams {
   // time stepping
   int substeps = 10;              ///< physics steps per control period, [1, 10000]
   std::string solver = "quickstep";  ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
-  // 10 x 30 with sor 1.6, erp 0.8 and the 0.1 kg / 1e-4 kg m^2 floors: fingertip FK error
-  // 1.7 mm at 10 N (10 x 20, sor 1.3, erp 0.2, 0.01 kg / 1e-5: 12 mm), ~1.45x the cost
-  int solver_iterations = 30;     ///< dWorldQuickStep iterations (quickstep only), [1, 1000]
-  double sor = 1.6;               ///< successive over-relaxation factor, (0, 2]
+  int solver_iterations = 20;     ///< dWorldQuickStep iterations (quickstep only), [1, 1000]
+  double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
   bool joint_projection = true;   ///< direct solver: after each substep put every body back onto its
                                   ///< joint chain (poses, velocities from the joint coordinates);
                                   ///< ignored by quickstep
   // constraint softness (world)
-  double erp = 0.8;               ///< joint error reduction parameter, [0, 1]; pulls the finger
-                                  ///< hinge chains back together (contacts keep contact_erp)
+  double erp = 0.2;               ///< joint error reduction parameter, [0, 1]
   double cfm = 1e-7;              ///< joint constraint force mixing, [0, 1]
   // contacts
   double contact_erp = 0.2;                  ///< [0, 1]
@@ -43,10 +40,9 @@ struct SimParams {
   double tcp_max_force = 30.0;    ///< default TCP virtual actuator force per axis [N], (0, 1e4]
   double palm_max_torque = 3.0;   ///< default palm orientation torque [N m], (0, 1e4]
   double position_gain = 10.0;    ///< joint position P gain [1/s], (0, 1e4]
-  double min_link_mass = 0.1;     ///< floor for link masses [kg], [0, 100]; with min_link_inertia
-  double min_link_inertia = 1e-4; ///< floor for principal inertia moments [kg m^2], [0, 1]; keeps
-                                  ///< gram-scale finger links solvable at few iterations (lower
-                                  ///< link/arm mass ratios stretch the chains)
+  double min_link_mass = 0.01;    ///< floor for link masses [kg], [0, 100]
+  double min_link_inertia = 1e-5; ///< floor for principal inertia moments [kg m^2], [0, 1]; keeps
+                                  ///< gram-scale finger links solvable at few iterations
   // staying alive
   double max_linear_speed = 5.0;    ///< a body faster than this is a fault [m/s], (0, 1e6]
   double max_angular_speed = 200.0; ///< [rad/s], (0, 1e6]

@@ -213,10 +213,7 @@ namespace {
 
 // The ODE simulation's sphere r = 5 cm, close placement (scene sphere_r50_close
 // position), 2500 steps with the default parameters. The floor is what the
-// defaults really reach minus a small margin, not the 0.90 goal:
-// measured 0.277 with the stiffer sim default (quickstep 10 x 30, FK error
-// < 2 mm; 0.67 on the former stretching chains, whose tips smeared over the
-// surface) and d_min 2 cm / press 1 cm/s.
+// defaults really reach (measured 0.67), not the 0.90 goal.
 TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
   const auto available = hal::PluginLoader().Available();
   if (std::find(available.begin(), available.end(), "sim") == available.end())
@@ -236,7 +233,7 @@ TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
   ASSERT_NE(hw->ground_truth(), nullptr);
   const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
   RecordProperty("coverage", std::to_string(q.coverage));
-  EXPECT_GE(q.coverage, 0.25);
+  EXPECT_GE(q.coverage, 0.62);
   EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
   EXPECT_LT(q.mean_distance, 0.002);
   EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large, 12);

@@ -116,34 +116,37 @@ TEST(JointChains, StayTogetherAtTheActuatorLimitOf50N) {
 namespace tactex::sim {
 namespace {
 
-TEST(JointChains, DefaultQuickstepKeepsTheFingertipFkErrorBelow2mmAt10N) {
-  // the default (quickstep 10 x 30, sor 1.6, erp 0.8, 0.1 kg / 1e-4 kg m^2
-  // floors, no projection): measured 1.2 mm separation, 1.7 mm FK error
-  const ChainStats s = Explore("", 300);
+// the stiff setting (quickstep 10 x 30, sor 1.6, erp 0.8, 0.1 kg / 1e-4 kg m^2
+// floors): geometrically honest chains at ~1.4x the cost; not the default
+// because the exploration defaults were tuned on the default (see README)
+constexpr const char* kStiff =
+    "{solver_iterations: 30, sor: 1.6, erp: 0.8, min_link_mass: 0.1, min_link_inertia: 1.0e-4}";
+
+TEST(JointChains, StiffQuickstepKeepsTheFingertipFkErrorBelow2mmAt10N) {
+  // measured 1.2 mm separation, 1.7 mm FK error
+  const ChainStats s = Explore(kStiff, 300);
   ASSERT_TRUE(s.ok);
-  Print("default quickstep 10 x 30, 10 N", s);
+  Print("stiff quickstep 10 x 30, 10 N", s);
   EXPECT_GE(s.max_pads_in_contact, 3) << "the scenario must press fingertips onto the sphere";
   EXPECT_LT(s.max_separation, 0.002);
   EXPECT_LT(s.max_fk_error, 0.002);
   EXPECT_LT(s.max_tcp_fk_error, 0.002);
 }
 
-TEST(JointChains, TheFormerQuickstepDefaultStretchesTheChains) {
-  // quickstep 10 x 20, sor 1.3, erp 0.2, 0.01 kg / 1e-5 floors (the default
-  // before): documents why it was changed (measured 12 mm at 10 N)
-  const ChainStats s = Explore(
-      "{solver_iterations: 20, sor: 1.3, erp: 0.2, min_link_mass: 0.01, min_link_inertia: 1.0e-5}", 300);
+TEST(JointChains, TheDefaultQuickstepStretchesTheChains) {
+  // known limit of the default 10 x 20, sor 1.3, erp 0.2, 0.01 kg / 1e-5
+  // floors: measured 12 mm fingertip FK error at 10 N (README, known problem)
+  const ChainStats s = Explore("", 300);
   ASSERT_TRUE(s.ok);
-  Print("former quickstep 10 x 20, 10 N", s);
+  Print("default quickstep 10 x 20, 10 N", s);
   EXPECT_GT(s.max_fk_error, 0.005);
 }
 
-TEST(JointChains, DefaultQuickstepAtTheActuatorLimitOf50N) {
-  // known limit: at 50 N the default still stretches (measured 2.1 / 6.3 mm);
-  // the exploration drives fingertips at 10 N
-  const ChainStats s = Explore("", 150, 50.0);
+TEST(JointChains, StiffQuickstepAtTheActuatorLimitOf50N) {
+  // at 50 N even the stiff setting stretches (measured 2.1 / 6.3 mm)
+  const ChainStats s = Explore(kStiff, 150, 50.0);
   ASSERT_TRUE(s.ok);
-  Print("default quickstep 10 x 30, 50 N", s);
+  Print("stiff quickstep 10 x 30, 50 N", s);
   EXPECT_LT(s.max_separation, 0.005);
   EXPECT_LT(s.max_fk_error, 0.010);
 }

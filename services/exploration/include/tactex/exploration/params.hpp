@@ -23,9 +23,7 @@ struct FieldParams {
   /// "somewhat larger than the fingertip" (tip spheres 1.5-1.7 cm across).
   /// 2.2 cm let the tips (and the FK error of a stretched finger chain in the
   /// sim) delete the sources inside the object, which emptied P_a early.
-  /// With the stiffer sim chains (FK error < 2 mm) 2 cm: mean coverage over
-  /// the nine scenes 0.358 vs 0.329 at 1.5 cm (2.2 cm: 0.310).
-  double d_min = 0.020;
+  double d_min = 0.015;
   /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
   void Validate() const;  ///< throws std::invalid_argument naming the field
@@ -60,10 +58,8 @@ struct ContactParams {
   int normal_max_age = 10;       ///< ... and for at most this many steps
   /// Contact state: besides the tangent projection the RCP is pressed toward
   /// the surface (along -n_est) at this speed, so a finger sliding over a
-  /// curved surface keeps its contact [m/s]; 0 = pure projection. 1 cm/s
-  /// (was 6 mm/s) with the stiffer sim chains, whose tips no longer stretch
-  /// onto the surface.
-  double press_speed = 0.010;
+  /// curved surface keeps its contact [m/s]; 0 = pure projection.
+  double press_speed = 0.006;
   void Validate() const;
 };
 
