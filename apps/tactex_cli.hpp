@@ -33,7 +33,7 @@ struct RunInfo {
   bool chunks_complete = false;
 };
 
-/// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, report.json into
+/// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, attractive_remaining.csv, report.json into
 /// dir (created). Returns the list of files written; throws on failure.
 /// The shipped scenes as a JSON list (name, description, paper values).
 std::string ScenesJson();

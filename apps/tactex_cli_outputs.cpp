@@ -63,6 +63,13 @@ nlohmann::json ThresholdsJson(const RunInfo& info) {
           {"nu_rcp2_min", p.deadlock.nu_rcp2_min}, {"nu_tcp_max", p.deadlock.nu_tcp_max}};
 }
 
+// the attractive sources left at the end (paper Fig. 6, red)
+void WriteAttractive(const fs::path& p, const dds::GoalResult& r) {
+  std::ofstream out = Open(p);
+  out << "x,y,z\n";
+  for (const auto& a : r.attractive_points) out << a.x() << ',' << a.y() << ',' << a.z() << '\n';
+}
+
 void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& info) {
   nlohmann::json j;
   j["goal_id"] = dds::ToString(r.id);
@@ -126,8 +133,11 @@ std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalRes
   files = {pcd.string(), ply.string()};
   WriteProgress(d / "progress.csv", r);
   WriteEvents(d / "events.csv", r);
+  WriteAttractive(d / "attractive_remaining.csv", r);
   WriteReport(d / "report.json", r, info);
-  for (const char* f : {"progress.csv", "events.csv", "report.json"}) files.push_back((d / f).string());
+  for (const char* f : {"progress.csv", "events.csv", "attractive_remaining.csv", "report.json"}) {
+    files.push_back((d / f).string());
+  }
   return files;
 }
 

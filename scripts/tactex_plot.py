@@ -174,7 +174,8 @@ def plot_cloud(outdir, report):
         ax.tick_params(labelsize=6)
         if i == 0 and (len(pts) or len(pa)):
             ax.legend(fontsize=7, loc="upper left")
-    fig.suptitle("Final cloud: %d contacts, %d attractive sources left" % (len(pts), len(pa)))
+    left = len(pa) if len(pa) else report.get("attractive_remaining", 0)
+    fig.suptitle("Final cloud: %d contacts (P_r, blue), %d attractive sources left (P_a, red)" % (len(pts), left))
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "cloud.png"), dpi=110)
     plt.close(fig)

@@ -25,6 +25,7 @@ for strategy in ("field", "naive"):
     lines = open(os.path.join(d, "progress.csv")).read().splitlines()
     assert lines[0].startswith("step,") and len(lines) == 151, len(lines)
     assert open(os.path.join(d, "events.csv")).readline().startswith("step,")
+    assert open(os.path.join(d, "attractive_remaining.csv")).readline().strip() == "x,y,z"
     for f in ("cloud.pcd", "cloud.ply"):
         assert os.path.getsize(os.path.join(d, f)) > 100, f
     for f in ("progress.png", "reconfiguration.png", "cloud.png"):

@@ -174,6 +174,7 @@ GoalResult GoalWorker::Execute() {
   r.cloud = er.cloud;
   r.attractive_initial = er.attractive_initial;
   r.attractive_remaining = static_cast<int>(er.attractive_remaining.size());
+  r.attractive_points = er.attractive_remaining;
   r.reconfigurations_small = er.reconfigurations_small;
   r.reconfigurations_large = er.reconfigurations_large;
   r.history = std::move(observer.history);

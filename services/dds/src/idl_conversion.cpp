@@ -239,6 +239,8 @@ void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out) 
   m.events().clear();
   std::uint32_t seq = 0;
   for (const auto& e : r.events) m.events().push_back(ToIdl(r.id, seq++, e));
+  m.attractive_points().clear();
+  for (const auto& p : r.attractive_points) m.attractive_points().push_back(V(p));
 }
 
 GoalResult FromIdl(const msg::Result& m) {
@@ -282,6 +284,7 @@ GoalResult FromIdl(const msg::Result& m) {
     r.history.push_back(p);
   }
   for (const auto& e : m.events()) r.events.push_back(FromIdl(e));
+  for (const auto& p : m.attractive_points()) r.attractive_points.push_back(V(p));
   return r;
 }
 

@@ -82,6 +82,7 @@ struct GoalResult {
   std::vector<exploration::ContactPoint> cloud;
   std::vector<exploration::ProgressSample> history;  ///< one per step
   std::vector<exploration::ReconfigurationEvent> events;
+  std::vector<Eigen::Vector3d> attractive_points;  ///< P_a left at the end
 };
 
 /// A service seen on the domain.
