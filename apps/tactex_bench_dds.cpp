@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <condition_variable>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -84,13 +85,21 @@ void BigResult(int domain) {
   tdds::detail::Participant pub(domain, tdds::DefaultQosProfileFile(), "bench-pub");
   tdds::detail::Participant sub(domain, tdds::DefaultQosProfileFile(), "bench-sub");
   const std::string topic = "tactex/bench/result";
-  fdds::DataWriter* w = pub.Writer<msg::ResultPubSubType>(topic, "result_writer");
+  // sized like the service's (keyed: one instance per goal); the defaults
+  // (10 instances) made every write after the 10th fail
+  const int keep = 64;
+  fdds::DataWriter* w = pub.Writer<msg::ResultPubSubType>(topic, "result_writer", [keep](fdds::DataWriterQos& q) {
+    q.resource_limits().max_instances = keep;
+    q.resource_limits().max_samples_per_instance = 1;
+    q.resource_limits().max_samples = keep;
+  });
   std::mutex m;
   std::condition_variable cv;
   std::uint64_t got_ns = 0;
   std::size_t got_points = 0;
+  msg::Result taken;  // reused, as the client does
   tdds::detail::NotifyListener listener([&](fdds::DataReader* r) {
-    msg::Result res;
+    msg::Result& res = taken;
     fdds::SampleInfo info;
     while (r->take_next_sample(&res, &info) == tdds::detail::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -100,25 +109,35 @@ void BigResult(int domain) {
       cv.notify_all();
     }
   });
-  sub.Reader<msg::ResultPubSubType>(topic, "result_reader", &listener);
+  sub.Reader<msg::ResultPubSubType>(topic, "result_reader", &listener, [keep](fdds::DataReaderQos& q) {
+    q.resource_limits().max_instances = keep;
+    q.resource_limits().max_samples_per_instance = 1;
+    q.resource_limits().max_samples = keep;
+  });
   while (tdds::detail::MatchedReaders(w) == 0) std::this_thread::sleep_for(10ms);
   msg::Result res;
   res.cloud().resize(100000);
   for (std::size_t i = 0; i < res.cloud().size(); ++i) res.cloud()[i].x(static_cast<float>(i));
-  std::vector<double> ms;
+  const std::size_t serialized = msg::Result::getCdrSerializedSize(res);
+  std::vector<double> ms, write_ms;
   for (int rep = 0; rep < 20; ++rep) {
     res.goal_id()[0] = static_cast<std::uint8_t>(rep);
     std::unique_lock<std::mutex> l(m);
     got_ns = 0;
     l.unlock();
+    msg::Result key;  // as the service does: register with the key alone
+    key.goal_id(res.goal_id());
+    const fdds::InstanceHandle_t h = w->register_instance(&key);
     const std::uint64_t t0 = NowNs();
-    w->write(&res);
+    if (!w->write(&res, h)) std::printf("write %d failed\n", rep);
+    write_ms.push_back((NowNs() - t0) * 1e-6);
     l.lock();
     cv.wait_for(l, 10s, [&] { return got_ns != 0; });
     if (got_ns) ms.push_back((got_ns - t0) * 1e-6);
   }
-  std::printf("10^5-point result (%zu points, %.1f MB): p50 %.2f ms, max %.2f ms over %zu runs\n", got_points,
-              100000 * 32 / 1e6, Pct(ms, 0.5), Pct(ms, 1.0), ms.size());
+  std::printf("10^5-point result (%zu points, %.1f MB serialized): p50 %.2f ms, max %.2f ms, %zu of 20 taken"
+              " (write() call p50 %.2f ms)\n", got_points, static_cast<double>(serialized) / 1e6, Pct(ms, 0.5),
+              Pct(ms, 1.0), ms.size(), Pct(write_ms, 0.5));
 }
 
 void StalledSubscriber(int domain) {
@@ -156,13 +175,20 @@ void StalledSubscriber(int domain) {
 
 }  // namespace
 
-int main() {
+// tactex_bench_dds [latency] [result] [stall]: the named parts only (default all)
+int main(int argc, char** argv) {
+  auto want = [&](const char* part) {
+    if (argc < 2) return true;
+    for (int i = 1; i < argc; ++i)
+      if (std::string(argv[i]) == part) return true;
+    return false;
+  };
   eprosima::fastrtps::LibrarySettingsAttributes lib;
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
   const int domain = 1 + static_cast<int>(getpid() % 200);
-  ProgressLatency(domain);
-  BigResult(domain);
-  StalledSubscriber(domain);
+  if (want("latency")) ProgressLatency(domain);
+  if (want("result")) BigResult(domain);
+  if (want("stall")) StalledSubscriber(domain);
   return 0;
 }

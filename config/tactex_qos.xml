@@ -100,13 +100,17 @@
       </qos>
     </data_reader>
 
-    <!-- progress: latest wins -->
+    <!-- progress: latest wins. BEST_EFFORT: no heartbeat/ACKNACK traffic on
+         the latency path (p50 ~150 -> ~100 us on one host); a lost sample is
+         replaced by the next step's, and the result carries the full history.
+         Data-sharing (the type is bounded and plain) measured no better than
+         SHM here, so it stays OFF like the other topics. -->
     <data_writer profile_name="progress_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -116,7 +120,7 @@
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

@@ -205,5 +205,31 @@ TEST(Protocol, TwoConcurrentGoalsCompleteWithTheirOwnClouds) {
   EXPECT_EQ(rb->scene_name, "sphere_r32_close");
 }
 
+// The keyed topics keep one live instance per retained goal; the readers'
+// default resource limits (10 instances) silently lost everything of the
+// 11th goal on.
+TEST(Protocol, MoreGoalsThanDefaultInstanceLimitAllGetStatusAndResult) {
+  ServiceConfig cfg = MakeConfig("stub", 2, 16);
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+  constexpr int kGoals = 14;
+  for (int i = 0; i < kGoals; ++i) {
+    const GoalId id = client.SendGoal(SphereGoal(150));
+    auto st = client.WaitForEnd(id, kWait);
+    ASSERT_TRUE(st.has_value()) << "goal " << i;
+    EXPECT_EQ(st->state, GoalState::kSucceeded) << "goal " << i;
+    auto res = client.WaitForResult(id, kWait);
+    ASSERT_TRUE(res.has_value()) << "goal " << i;
+    EXPECT_EQ(res->steps, 150) << "goal " << i;
+    EXPECT_TRUE(Eventually([&] {
+      std::lock_guard<std::mutex> l(rec.m);
+      return rec.chunks[id].size() == res->cloud_chunks && rec.events[id].size() == res->events.size();
+    })) << "goal " << i << ": chunks or events missing";
+  }
+}
+
 }  // namespace
 }  // namespace tactex::dds::test

@@ -1,5 +1,6 @@
 #include "tactex/dds/exploration_client.hpp"
 
+#include <algorithm>
 #include <condition_variable>
 #include <list>
 #include <map>
@@ -35,6 +36,9 @@ class ExplorationClient::Impl {
   std::map<GoalId, GoalResult> results_;
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
   bool service_seen_ = false;
+  std::vector<GoalId> answered_;  // goal requests to unregister
+  std::mutex result_take_mutex_;  // OnResult may run on several transport threads
+  msg::Result result_in_;
 
   void OnStatus(fdds::DataReader* r);
   void OnProgress(fdds::DataReader* r);
@@ -49,6 +53,22 @@ class ExplorationClient::Impl {
   }
 };
 
+namespace {
+// Every goal is an instance of the keyed topics (goal, status, progress,
+// cloud, events, result), alive while the service retains it. Fast DDS's
+// default of 10 instances per endpoint made the 11th goal's write fail and
+// its answers vanish; size for many goals, the histories allocate lazily.
+constexpr int kClientInstances = 4096;
+void ManyInstances(fdds::ResourceLimitsQosPolicy& rl, const fdds::HistoryQosPolicy& h) {
+  const int depth = h.kind == fdds::KEEP_LAST_HISTORY_QOS ? std::max(1, h.depth) : 1;
+  rl.max_instances = kClientInstances;
+  rl.max_samples_per_instance = depth;
+  rl.max_samples = kClientInstances * depth;
+}
+void ManyInstancesW(fdds::DataWriterQos& q) { ManyInstances(q.resource_limits(), q.history()); }
+void ManyInstancesR(fdds::DataReaderQos& q) { ManyInstances(q.resource_limits(), q.history()); }
+}  // namespace
+
 ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
     : config_(std::move(config)), cb_(std::move(callbacks)) {
   using detail::TopicName;
@@ -57,18 +77,18 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
   const std::string& s = config_.service_name;
   part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
                                                 "tactex-client-" + config_.client_id.substr(0, 8));
-  goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer");
+  goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer", ManyInstancesW);
   cancel_w_ = part_->Writer<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_writer");
   status_r_ = part_->Reader<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_reader",
-                                                       Listen<msg::GoalStatus>(&Impl::OnStatus));
+                                                       Listen<msg::GoalStatus>(&Impl::OnStatus), ManyInstancesR);
   progress_r_ = part_->Reader<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_reader",
-                                                       Listen<msg::Progress>(&Impl::OnProgress));
+                                                       Listen<msg::Progress>(&Impl::OnProgress), ManyInstancesR);
   cloud_r_ = part_->Reader<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_reader",
-                                                      Listen<msg::CloudChunk>(&Impl::OnCloud));
+                                                      Listen<msg::CloudChunk>(&Impl::OnCloud), ManyInstancesR);
   event_r_ = part_->Reader<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_reader",
-                                                                Listen<msg::ReconfigurationEvent>(&Impl::OnEvent));
+                                                                Listen<msg::ReconfigurationEvent>(&Impl::OnEvent), ManyInstancesR);
   result_r_ = part_->Reader<msg::ResultPubSubType>(TopicName(s, "result"), "result_reader",
-                                                   Listen<msg::Result>(&Impl::OnResult));
+                                                   Listen<msg::Result>(&Impl::OnResult), ManyInstancesR);
   service_r_ = part_->Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader",
                                                          Listen<msg::ServiceInfo>(&Impl::OnService));
 }
@@ -90,6 +110,8 @@ void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
         if (it->second.client_id == s.client_id && s.revision <= it->second.revision) continue;
       }
       status_[s.id] = s;
+      // answered: SendGoal unregisters the request (never from a listener)
+      if (IsTerminal(s.state) && sent_.count(s.id) && s.client_id == config_.client_id) answered_.push_back(s.id);
     }
     cv_.notify_all();
     if (cb_.on_status) cb_.on_status(s);
@@ -127,7 +149,10 @@ void ExplorationClient::Impl::OnEvent(fdds::DataReader* r) {
 }
 
 void ExplorationClient::Impl::OnResult(fdds::DataReader* r) {
-  msg::Result m;
+  // one reused sample: its cloud keeps its capacity, so a large result is not
+  // deserialized into freshly faulted-in memory every time
+  std::lock_guard<std::mutex> take_lock(result_take_mutex_);
+  msg::Result& m = result_in_;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
     if (!info.valid_data) continue;
@@ -194,6 +219,16 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
     auto it = impl_->status_.find(goal.id);
     if (it != impl_->status_.end() && it->second.client_id != impl_->config_.client_id) impl_->status_.erase(it);
     impl_->results_.erase(goal.id);
+  }
+  std::vector<GoalId> answered;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex_);
+    answered.swap(impl_->answered_);
+  }
+  for (const GoalId& done : answered) {  // frees the writer's instance: no limit on goals per client
+    msg::GoalRequest key;
+    key.goal_id(done);
+    impl_->goal_w_->unregister_instance(&key, fdds::HANDLE_NIL);
   }
   msg::GoalRequest m = detail::ToIdl(goal, impl_->config_.service_name, impl_->config_.client_id);
   if (impl_->goal_w_->write(&m) != true) throw std::runtime_error("goal write failed");

@@ -3,13 +3,16 @@
 // outboxes into DataWriters), one worker thread per running goal.
 #include "tactex/dds/exploration_service.hpp"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "dds_participant.hpp"
 #include "goal_validation.hpp"
@@ -62,6 +65,7 @@ class ExplorationService::Impl {
   void WriteResult(const RecordPtr& rec, const GoalResult& r);
   void MarkEnded(const RecordPtr& rec);
   void NotifyPublisher();
+  void WaitForPublishWork();
   void NotifyDispatcher();
 
   std::shared_ptr<const hal::HandDescription> hand_;
@@ -84,10 +88,18 @@ class ExplorationService::Impl {
   std::atomic<bool> stop_dispatch_{false};
   std::thread dispatcher_;
 
+  // Publisher wake-up. The control loop sets publish_flag_ and pays for a
+  // condition-variable notify only while the publisher sleeps. Progress comes
+  // once per control step, so the publisher sleeps until shortly before the
+  // next expected sample and polls across it: a futex wake-up costs about
+  // as much as the whole DDS path on these machines (docs/BENCHMARKS.md).
   std::mutex publish_mutex_;
   std::condition_variable publish_cv_;
-  bool publish_pending_ = false;
-  bool stop_publish_ = false;
+  std::atomic<bool> publish_flag_{false};
+  std::atomic<bool> publisher_sleeping_{false};
+  std::atomic<bool> stop_publish_{false};
+  std::uint64_t last_progress_ns_ = 0;  // publisher thread only
+  double progress_period_ns_ = 0.0;     // publisher thread only: smoothed inter-arrival time
   std::thread publisher_;
 
   std::mutex status_mutex_;  // status writes are ordered per goal
@@ -146,14 +158,28 @@ void ExplorationService::Impl::CreateEndpoints() {
     q.resource_limits().max_samples_per_instance = 1;
     q.resource_limits().max_samples = keep;
   };
+  // cloud and events are keyed per goal too, with deeper histories (Fast
+  // DDS's default of 10 instances failed every write of the 11th goal)
+  auto deep = [keep](fdds::DataWriterQos& q) {
+    const int depth = std::max(1, q.history().depth);
+    q.resource_limits().max_instances = keep;
+    q.resource_limits().max_samples_per_instance = depth;
+    q.resource_limits().max_samples = keep * depth;
+  };
   status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", keyed);
   result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyed);
-  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer");
-  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer");
-  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer");
+  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer", deep);
+  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer", deep);
+  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer", deep);
   service_w_ = part_->Writer<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_writer");
   listener_ = std::make_unique<detail::NotifyListener>([this](fdds::DataReader*) { NotifyDispatcher(); });
-  goal_r_ = part_->Reader<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_reader", listener_.get());
+  const int clients = 4 * keep;  // pending goal requests of all clients
+  goal_r_ = part_->Reader<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_reader", listener_.get(),
+                                                      [clients](fdds::DataReaderQos& q) {
+                                                        q.resource_limits().max_instances = clients;
+                                                        q.resource_limits().max_samples_per_instance = 1;
+                                                        q.resource_limits().max_samples = clients;
+                                                      });
   cancel_r_ = part_->Reader<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_reader", listener_.get());
 }
 
@@ -192,12 +218,8 @@ void ExplorationService::Impl::Stop() {
     rec->thread.join();
     rec->worker_joined = true;
   }
-  {
-    std::lock_guard<std::mutex> lock(publish_mutex_);
-    stop_publish_ = true;
-    publish_pending_ = true;
-  }
-  publish_cv_.notify_one();
+  stop_publish_ = true;
+  NotifyPublisher();
   if (publisher_.joinable()) publisher_.join();
   // flush: give reliable readers the final statuses and results
   const eprosima::fastrtps::Duration_t flush(3, 0);
@@ -223,12 +245,50 @@ void ExplorationService::Impl::NotifyDispatcher() {
   dispatch_cv_.notify_one();
 }
 
+namespace {
+std::uint64_t MonotonicNs() {  // the clock of the progress stamps
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+}  // namespace
+
+// any thread (the control loops): never blocks beyond a short mutex hand-off
 void ExplorationService::Impl::NotifyPublisher() {
-  {
-    std::lock_guard<std::mutex> lock(publish_mutex_);
-    publish_pending_ = true;
+  publish_flag_.store(true);  // seq_cst: pairs with publisher_sleeping_ below
+  if (publisher_sleeping_.load()) {
+    { std::lock_guard<std::mutex> lock(publish_mutex_); }
+    publish_cv_.notify_one();
   }
-  publish_cv_.notify_one();
+}
+
+void ExplorationService::Impl::WaitForPublishWork() {
+  if (publish_flag_.exchange(false)) return;
+  // poll window around the next expected progress sample (periods 2..200 ms)
+  constexpr std::uint64_t kLeadNs = 250000, kTailNs = 500000;
+  const double period = progress_period_ns_;
+  if (last_progress_ns_ && period >= 2e6 && period <= 2e8) {
+    const std::uint64_t expected = last_progress_ns_ + static_cast<std::uint64_t>(period);
+    std::uint64_t now = MonotonicNs();
+    if (now + kLeadNs < expected) {
+      const auto until = Clock::now() + std::chrono::nanoseconds(expected - kLeadNs - now);
+      std::unique_lock<std::mutex> lock(publish_mutex_);
+      publisher_sleeping_.store(true);
+      publish_cv_.wait_until(lock, until, [this] { return publish_flag_.load(); });
+      publisher_sleeping_.store(false);
+      now = MonotonicNs();
+    }
+    while (now < expected + kTailNs) {
+      if (publish_flag_.exchange(false)) return;
+      std::this_thread::yield();
+      now = MonotonicNs();
+    }
+  }
+  std::unique_lock<std::mutex> lock(publish_mutex_);
+  publisher_sleeping_.store(true);
+  publish_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] { return publish_flag_.load(); });
+  publisher_sleeping_.store(false);
+  publish_flag_.store(false);
 }
 
 void ExplorationService::Impl::DispatchLoop() {
@@ -526,7 +586,14 @@ void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResul
   static std::mutex result_mutex;  // result_sample_ is shared by dispatcher and publisher
   std::lock_guard<std::mutex> lock(result_mutex);
   detail::ToIdl(r, rec->client_id, &result_sample_);
-  result_w_->write(&result_sample_);
+  // Fast DDS 2.9 keeps a copy of the first sample written to a new instance
+  // (the instance's key payload): register with the key alone, so the full
+  // cloud (3.6 MB for 10^5 points) is not copied a second time.
+  msg::Result key;
+  key.goal_id(result_sample_.goal_id());
+  key.client_id(result_sample_.client_id());
+  const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
+  result_w_->write(&result_sample_, h);
 }
 
 // under mutex_
@@ -538,13 +605,8 @@ void ExplorationService::Impl::MarkEnded(const RecordPtr& rec) {
 
 void ExplorationService::Impl::PublishLoop() {
   while (true) {
-    bool stop = false;
-    {
-      std::unique_lock<std::mutex> lock(publish_mutex_);
-      publish_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] { return publish_pending_; });
-      publish_pending_ = false;
-      stop = stop_publish_;
-    }
+    WaitForPublishWork();
+    const bool stop = stop_publish_.load();
     std::vector<RecordPtr> active;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -597,6 +659,11 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   if (progress) {
     msg::Progress m = detail::ToIdl(rec->id, p, stamp);
     progress_w_->write(&m);
+    if (last_progress_ns_ && stamp > last_progress_ns_) {
+      const double d = static_cast<double>(stamp - last_progress_ns_);
+      progress_period_ns_ = progress_period_ns_ > 0.0 ? 0.8 * progress_period_ns_ + 0.2 * d : d;
+    }
+    last_progress_ns_ = std::max(last_progress_ns_, stamp);
   }
   constexpr std::size_t kChunk = 4096;
   for (std::size_t i = 0; i < cloud.size(); i += kChunk) {
