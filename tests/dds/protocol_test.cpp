@@ -94,8 +94,12 @@ TEST(BackendSwap, SameProtocolSequenceForOdeAndStub) {
     // events pair up: every start is followed by its end (or a large one)
     using K = exploration::ReconfigurationEvent::Kind;
     for (std::size_t i = 0; i + 1 < r->events.size(); ++i) {
-      if (r->events[i] == K::kSmallStart) EXPECT_TRUE(r->events[i + 1] == K::kSmallEnd || r->events[i + 1] == K::kLargeStart);
-      if (r->events[i] == K::kLargeStart) EXPECT_EQ(r->events[i + 1], K::kLargeEnd);
+      if (r->events[i] == K::kSmallStart) {
+        EXPECT_TRUE(r->events[i + 1] == K::kSmallEnd || r->events[i + 1] == K::kLargeStart);
+      }
+      if (r->events[i] == K::kLargeStart) {
+        EXPECT_EQ(r->events[i + 1], K::kLargeEnd);
+      }
     }
     ASSERT_FALSE(r->result.cloud.empty());
     EXPECT_LT(MaxSurfaceDistance(*goal.object, r->result.cloud), 0.01);

@@ -164,7 +164,9 @@ TEST_P(BackendConformance, PadTouchingObjectReportsPointOnItsSurface) {
   ASSERT_TRUE(touched) << "the index pad never touched the sphere";
   EXPECT_LT(std::abs(AnalyticSignedDistance(sphere, pads[pad].p_W)), 1e-3);
   for (size_t i = 0; i < pads.size(); ++i) {
-    if (hand_->pads()[i].is_palm) EXPECT_FALSE(pads[i].in_contact) << hand_->pads()[i].name;
+    if (hand_->pads()[i].is_palm) {
+      EXPECT_FALSE(pads[i].in_contact) << hand_->pads()[i].name;
+    }
   }
 }
 
