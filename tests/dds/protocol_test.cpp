@@ -237,3 +237,54 @@ TEST(Protocol, MoreGoalsThanDefaultInstanceLimitAllGetStatusAndResult) {
 
 }  // namespace
 }  // namespace tactex::dds::test
+
+namespace tactex::dds::test {
+namespace {
+
+TEST(Protocol, ShutdownAbortsTheRunningGoalWithAReasonAndFlushesItsResult) {
+  ServiceConfig cfg = MakeConfig("stub");
+  cfg.backend_options_yaml = "time_scale: 0.5";  // 20 ms per step: still running at Stop()
+  auto service = std::make_unique<ExplorationService>(cfg);
+  service->Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const GoalId id = client.SendGoal(SphereGoal(3000));
+  ASSERT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return rec.progress[id] > 20;
+  })) << "the goal never ran";
+  service->Stop();
+  auto st = client.WaitForEnd(id, kWait);
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->state, GoalState::kAborted);
+  EXPECT_EQ(st->code, ReasonCode::kShutdown);
+  auto res = client.WaitForResult(id, kWait);
+  ASSERT_TRUE(res) << "the result was not flushed before the service went away";
+  EXPECT_EQ(res->state, GoalState::kAborted);
+  EXPECT_LT(res->steps, 3000);
+}
+
+TEST(Protocol, ResultsExpireAfterTheRetentionTime) {
+  ServiceConfig cfg = MakeConfig("stub");
+  cfg.result_retention_s = 1.0;
+  ExplorationService service(cfg);
+  service.Start();
+  GoalId id{};
+  {
+    ExplorationClient client(ClientFor(cfg));
+    ASSERT_TRUE(client.WaitForService(kWait));
+    id = client.SendGoal(SphereGoal(20));
+    auto st = client.WaitForEnd(id, kWait);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GoalState::kSucceeded);
+    ASSERT_TRUE(client.WaitForResult(id, kWait)) << "readable while retained";
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  ExplorationClient late(ClientFor(cfg));
+  ASSERT_TRUE(late.WaitForService(kWait));
+  EXPECT_FALSE(late.GetStatus(id, std::chrono::milliseconds(2000))) << "status outlived its retention time";
+}
+
+}  // namespace
+}  // namespace tactex::dds::test
