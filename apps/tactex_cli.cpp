@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
   auto* explore = app.add_subcommand("explore", "send an exploration goal and write its outputs");
   add_common(explore);
   cli::ObjectArgs obj;
-  bool local = false, quiet_log = true;
+  bool local = false;
   std::string backend = "sim", config_file, out_dir;
   int steps = 0;
   double timeout_s = 3600;
@@ -291,7 +291,6 @@ int main(int argc, char** argv) {
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
   bool scenes_json = false;
   scenes->add_flag("--json", scenes_json, "as a JSON list with the paper's reference values");
-  (void)quiet_log;
 
   CLI11_PARSE(app, argc, argv);
   try {

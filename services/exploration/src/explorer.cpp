@@ -61,7 +61,6 @@ Status Explorer::Initialise() {
   last_time_ = hw_.Now();
   initialised_ = true;
   state_ = ControlState::kExploring;
-  io_->needs_release = true;
   return Status::Ok();
 }
 
@@ -146,11 +145,6 @@ Status Explorer::ReadAndBuildInput(ControlInput* in, std::vector<Eigen::Vector3d
 
 Status Explorer::WriteExploration(const ControlOutput& out) {
   if (hw_.has_native_cartesian()) {
-    if (io_->needs_release) {
-      // the arm joints leave position control: the virtual actuators drive them
-      if (Status s = hw_.WriteJoints(io_->ReleaseCommand()); !s.ok()) return s;
-      io_->needs_release = false;
-    }
     if (Status s = hw_.WriteCartesian(io_->Cartesian(out)); !s.ok()) return s;
     return hw_.WriteJoints(io_->CouplingCommand(q_now_));
   }
@@ -193,7 +187,6 @@ void Explorer::HandleTransition(DeadlockDetector::Transition t) {
     case T::kLargeEnd:
       ev.kind = K::kLargeEnd;
       state_ = ControlState::kExploring;
-      io_->needs_release = true;
       break;
     case T::kNone: break;
   }

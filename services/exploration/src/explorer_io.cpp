@@ -126,17 +126,6 @@ hal::JointCommand Explorer::Io::CouplingCommand(const Eigen::VectorXd& q) const 
   return c;
 }
 
-hal::JointCommand Explorer::Io::ReleaseCommand() const {
-  // velocity 0 with a negligible force limit: the joint follows the actuators
-  const int n = hand.num_dofs();
-  hal::JointCommand c = Empty(n);
-  for (int d = 0; d < n; ++d) {
-    c.mode[d] = Mode::kVelocity;
-    c.max_effort[d] = 1e-6;
-  }
-  return c;
-}
-
 hal::JointCommand Explorer::Io::StopCommand() const {
   return hal::JointCommand::Uniform(Mode::kVelocity, Eigen::VectorXd::Zero(hand.num_dofs()));
 }

@@ -25,7 +25,6 @@ struct Explorer::Io {
 
   hal::CartesianCommand Cartesian(const ControlOutput& out) const;
   hal::JointCommand CouplingCommand(const Eigen::VectorXd& q) const;
-  hal::JointCommand ReleaseCommand() const;
   hal::JointCommand StopCommand() const;
   hal::JointCommand JointVelocityCommand(const hal::Kinematics& kin, const Eigen::VectorXd& q,
                                          const ControlOutput& out) const;
@@ -37,7 +36,6 @@ struct Explorer::Io {
   std::vector<Eigen::Vector3d> prev_p;  ///< last RCP positions (fingers, then TCP)
   hal::KinematicsState ks;             ///< of the last reading
   Eigen::VectorXd q_from;               ///< where a large reconfiguration started
-  bool needs_release = false;
 };
 
 }  // namespace tactex::exploration
