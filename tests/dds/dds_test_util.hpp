@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -22,6 +23,17 @@ namespace tactex::dds::test {
 
 using namespace std::chrono_literals;
 inline constexpr auto kWait = std::chrono::milliseconds(60000);
+
+// waits until pred() or the timeout, polling (no fixed sleeps as assertions)
+template <class Pred>
+inline bool Eventually(Pred pred, std::chrono::milliseconds timeout = kWait) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pred();
+}
 
 inline int TestDomain() { return 1 + static_cast<int>(getpid() % 200); }
 

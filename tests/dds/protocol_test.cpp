@@ -8,17 +8,6 @@
 namespace tactex::dds::test {
 namespace {
 
-// waits until pred() or the timeout, polling (no fixed sleeps as assertions)
-template <class Pred>
-bool Eventually(Pred pred, std::chrono::milliseconds timeout = kWait) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
-}
-
 double MaxSurfaceDistance(const hal::ObjectSpec& o, const std::vector<exploration::ContactPoint>& cloud) {
   double worst = 0.0;
   for (const auto& c : cloud) worst = std::max(worst, std::fabs(hal::AnalyticSignedDistance(o, c.p_W)));

@@ -15,16 +15,6 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
-template <class Pred>
-bool Eventually(Pred pred, std::chrono::milliseconds timeout = kWait) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
-}
-
 GoalStatusInfo Answer(ExplorationClient& c, const GoalSpec& g) {
   const GoalId id = c.SendGoal(g);
   auto st = c.WaitForEnd(id, kWait);
