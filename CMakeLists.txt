@@ -11,6 +11,7 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${CMAKE_SOURCE_DIR}/cmake/TactexLayer.cmake)
 
 option(TACTEX_BUILD_TESTS "Build the test suite" ON)
 option(TACTEX_BUILD_BENCHMARKS "Build the benchmarks" ON)

@@ -11,11 +11,7 @@ add_library(tactex_dds SHARED
   src/exploration_service.cpp
   src/exploration_client.cpp
 )
-add_library(tactex::dds ALIAS tactex_dds)
-set_target_properties(tactex_dds PROPERTIES OUTPUT_NAME tactex_dds EXPORT_NAME dds)
-target_include_directories(tactex_dds PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+tactex_layer_library(tactex_dds dds)
 target_link_libraries(tactex_dds
   PUBLIC tactex::exploration tactex::hal
   PRIVATE tactex::idl yaml-cpp Threads::Threads)
@@ -25,9 +21,5 @@ target_compile_definitions(tactex_dds PRIVATE
   TACTEX_CONFIG_INSTALL_DIR="${TACTEX_CONFIG_INSTALL_DIR}"
   TACTEX_MODEL_BUILD_DIR="${TACTEX_MODEL_BUILD_DIR}"
   TACTEX_MODEL_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}")
-install(TARGETS tactex_dds EXPORT tactexTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_SOURCE_DIR}/config/tactex_qos.xml ${CMAKE_SOURCE_DIR}/config/tactex_service.yaml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/config)

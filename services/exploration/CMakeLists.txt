@@ -17,12 +17,7 @@ add_library(tactex_exploration SHARED
   src/evaluation.cpp
   src/cloud_io.cpp
 )
-add_library(tactex::exploration ALIAS tactex_exploration)
-set_target_properties(tactex_exploration PROPERTIES OUTPUT_NAME tactex_exploration
-  EXPORT_NAME exploration)
-target_include_directories(tactex_exploration PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+tactex_layer_library(tactex_exploration exploration)
 # PCL stays private: only normal_estimator, evaluation and cloud_io include it
 target_include_directories(tactex_exploration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(tactex_exploration PRIVATE ${PCL_DEFINITIONS})
@@ -30,10 +25,6 @@ target_link_libraries(tactex_exploration
   PUBLIC tactex::hal
   PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SURFACE_LIBRARIES}
           ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
-install(TARGETS tactex_exploration EXPORT tactexTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(TACTEX_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
