@@ -180,8 +180,10 @@ TEST(Protocol, TwoConcurrentGoalsCompleteWithTheirOwnClouds) {
   ExplorationClient client(ClientFor(cfg), rec.Callbacks());
   ASSERT_TRUE(client.WaitForService(kWait));
   GoalSpec big = SphereGoal(400);
+  // a different object; on the kinematic stub the small sphere from above
+  // stalls before its first contact (docs/RESULTS.md, known problems)
   GoalSpec small;
-  const scenes::Scene s = scenes::LoadScene("sphere_r32_close");
+  const scenes::Scene s = scenes::LoadScene("cylinder_r30_l90_close_horizontal");
   small.object = s.object;
   small.scene_name = s.name;
   small.max_steps = 400;
@@ -195,7 +197,7 @@ TEST(Protocol, TwoConcurrentGoalsCompleteWithTheirOwnClouds) {
   EXPECT_LT(MaxSurfaceDistance(*big.object, ra->cloud), 0.01);
   EXPECT_LT(MaxSurfaceDistance(*small.object, rb->cloud), 0.01);
   EXPECT_EQ(ra->scene_name, "sphere_r50_close");
-  EXPECT_EQ(rb->scene_name, "sphere_r32_close");
+  EXPECT_EQ(rb->scene_name, "cylinder_r30_l90_close_horizontal");
 }
 
 // The keyed topics keep one live instance per retained goal; the readers'

@@ -60,12 +60,16 @@ ObjectEstimate Box(double x, double y, double z) {
 
 TEST(SourceField, GridCountsReproduceThePaper) {
   // paper Fig. 5: sphere r5 -> 64, r3.2 -> 27, cylinder r3 l9 -> 36, l16 -> 45, r4 l4 -> 27
-  const FieldParams p;
+  // at the paper's resolution (the default grid is finer, see FieldParams)
+  FieldParams p;
+  p.grid_spacing = 0.0358;
   EXPECT_EQ(SourceField(p, Box(0.10, 0.10, 0.10)).attractive_initial(), 64);
   EXPECT_EQ(SourceField(p, Box(0.064, 0.064, 0.064)).attractive_initial(), 27);
   EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.09)).attractive_initial(), 36);
   EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.16)).attractive_initial(), 45);
   EXPECT_EQ(SourceField(p, Box(0.08, 0.08, 0.08)).attractive_initial(), 27);
+  // the default 2 cm grid: 6^3 on the r = 5 cm sphere's box
+  EXPECT_EQ(SourceField(FieldParams{}, Box(0.10, 0.10, 0.10)).attractive_initial(), 216);
 }
 
 TEST(SourceField, GridSpansTheOrientedBox) {
@@ -105,10 +109,12 @@ TEST(SourceField, DeletesAttractiveSourcesWithinDmin) {
   FieldParams p;
   SourceField f(p, Box(0.1, 0.1, 0.1));
   const Eigen::Vector3d corner(0.05, 0.05, 0.05);
+  const std::size_t n = f.attractive().size();
+  ASSERT_EQ(n, static_cast<std::size_t>(f.attractive_initial()));
   EXPECT_EQ(f.DeleteAttractiveNear(corner + Eigen::Vector3d(p.d_min * 1.01, 0, 0)), 0);
-  EXPECT_EQ(f.attractive().size(), 64u);
+  EXPECT_EQ(f.attractive().size(), n);
   EXPECT_EQ(f.DeleteAttractiveNear(corner + Eigen::Vector3d(p.d_min * 0.99, 0, 0)), 1);
-  EXPECT_EQ(f.attractive().size(), 63u);
+  EXPECT_EQ(f.attractive().size(), n - 1);
   for (const auto& a : f.AttractivePoints()) EXPECT_GT((a - corner).norm(), p.d_min);
 }
 

@@ -5,6 +5,7 @@
 // (a tuning and evaluation tool; the DDS apps are the product).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -94,9 +95,13 @@ struct Trace : exploration::ExplorationObserver {
     if (every <= 0 || p.step % every != 0) return;
     int touching = 0;
     for (auto f : p.fingers) touching += f == exploration::FingerState::kContact;
-    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d\n", p.step,
-                exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
-                p.attractive_remaining, touching);
+    Eigen::Vector3d tcp = Eigen::Vector3d::Constant(std::nan(""));
+    hal::JointState js;
+    if (hw != nullptr && hw->ReadJoints(&js).ok())
+      tcp = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
+    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d tcp %.3f %.3f %.3f\n",
+                p.step, exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
+                p.attractive_remaining, touching, tcp.x(), tcp.y(), tcp.z());
   }
   void OnReconfiguration(const exploration::ReconfigurationEvent& e) override {
     if (every > 0) std::printf("  event %s at %d\n", exploration::EventKindName(e.kind), e.step);

@@ -8,9 +8,13 @@ namespace tactex::exploration {
 /// Attractive grid, repulsive sources and the dynamic field (paper IV.A, IV.B).
 struct FieldParams {
   /// Nominal spacing of the attractive grid P_a [m]. Each box axis of extent e
-  /// gets round(e / grid_spacing) + 1 sources spanning it, which reproduces the
-  /// paper's |P_a| (64, 27, 36, 45, 27) for all its objects.
-  double grid_spacing = 0.0358;
+  /// gets round(e / grid_spacing) + 1 sources spanning it. 0.0358 reproduces
+  /// the paper's |P_a| (64, 27, 36, 45, 27) but leaves too few sources near the
+  /// surface: they are consumed early and nothing draws the fingers on (mean
+  /// coverage of the nine scenes x 2 start poses 0.46). 0.02 (|P_a| 216 for the
+  /// r = 5 cm sphere) measured 0.63, with d_min 0.012 and v_max_rcp 0.08 0.72
+  /// (docs/RESULTS.md, "Defaults").
+  double grid_spacing = 0.02;
   /// Contacts count as "inside the exploration space" up to this far outside
   /// the estimated box [m].
   double exploration_margin = 0.02;
@@ -22,8 +26,9 @@ struct FieldParams {
   /// An attractive source is deleted when a fingertip comes this close [m]:
   /// "somewhat larger than the fingertip" (tip spheres 1.5-1.7 cm across).
   /// 2.2 cm let the tips (and the FK error of a stretched finger chain in the
-  /// sim) delete the sources inside the object, which emptied P_a early.
-  double d_min = 0.015;
+  /// sim) delete the sources inside the object, which emptied P_a early;
+  /// 1.2 cm (the tip sphere's diameter) measured best with the 2 cm grid.
+  double d_min = 0.012;
   /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
   void Validate() const;  ///< throws std::invalid_argument naming the field
@@ -35,7 +40,7 @@ struct VelocityParams {
   double window_spacing = 0.004;  ///< spacing of the window's grid points [m]
   bool analytic_gradient = false; ///< exact gradient instead of the window (option)
   double k_v = 0.004;             ///< eq. (2) gain [m/s per (potential/m)]
-  double v_max_rcp = 0.06;        ///< RCP speed limit [m/s]
+  double v_max_rcp = 0.08;        ///< RCP speed limit [m/s] (0.06: coverage -0.03)
   double v_max_tcp = 0.03;        ///< TCP speed limit [m/s]
   /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
