@@ -2,6 +2,8 @@
 // ODE simulation (plugin "sim") when it is built.
 #include <algorithm>
 #include <cmath>
+#include <ostream>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -204,6 +206,73 @@ TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
   bad.field.d_min = -1.0;
   EXPECT_THROW(Explorer(*hw, bad, ObjectEstimate{}), std::invalid_argument);
 }
+
+}  // namespace
+}  // namespace tactex::exploration
+
+namespace tactex::exploration {
+namespace {
+
+// The paper's reference sphere and cylinder in the ODE simulation (the
+// positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
+// 2500 steps with the default parameters. Each floor is set a little below what
+// the defaults really reach (docs/RESULTS.md: 0.682 and 0.777), not at the
+// issue's goals (0.90 and 0.80).
+struct FloorCase {
+  const char* name;
+  hal::ObjectSpec object;
+  double coverage_floor;
+  int max_reconfigurations;  // the paper's N_r for the scene
+};
+void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
+
+FloorCase Sphere() {
+  FloorCase c{"sphere_r50_close", {}, 0.65, 12};
+  c.object.kind = hal::ObjectSpec::Kind::kSphere;
+  c.object.radius = 0.05;
+  c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  return c;
+}
+
+FloorCase Cylinder() {
+  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.72, 13};
+  c.object.kind = hal::ObjectSpec::Kind::kCylinder;
+  c.object.radius = 0.03;
+  c.object.length = 0.09;
+  c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return c;
+}
+
+class SimExploration : public ::testing::TestWithParam<FloorCase> {};
+
+TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
+  const auto available = hal::PluginLoader().Available();
+  if (std::find(available.begin(), available.end(), "sim") == available.end())
+    GTEST_SKIP() << "sim backend not built";
+  const FloorCase& c = GetParam();
+  auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
+  hal::BackendConfig cfg;
+  cfg.hand = Hand();
+  cfg.object = c.object;
+  ASSERT_TRUE(hw->Configure(cfg).ok());
+  ASSERT_TRUE(hw->Activate().ok());
+  Explorer ex(*hw, ExplorationParams{}, EstimateFromObject(c.object));
+  ASSERT_TRUE(ex.Run().ok());
+  ASSERT_NE(hw->ground_truth(), nullptr);
+  const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
+  RecordProperty("coverage", std::to_string(q.coverage));
+  EXPECT_GE(q.coverage, c.coverage_floor) << c.name;
+  EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
+  EXPECT_LT(q.mean_distance, 0.002);
+  EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large,
+            c.max_reconfigurations);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder()),
+                         [](const ::testing::TestParamInfo<FloorCase>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace tactex::exploration
