@@ -103,14 +103,21 @@
     <!-- progress: latest wins. BEST_EFFORT: no heartbeat/ACKNACK traffic on
          the latency path (p50 ~150 -> ~100 us on one host); a lost sample is
          replaced by the next step's, and the result carries the full history.
-         Data-sharing (the type is bounded and plain) measured no better than
-         SHM here, so it stays OFF like the other topics. -->
+         The control loop writes it itself (no hand-off to the publisher
+         thread): BEST_EFFORT KEEP_LAST(1) never waits for a reader, and
+         max_blocking_time bounds a wait for the participant's send lock
+         (another writer mid-send) to 1 ms; a sample that times out is
+         dropped and counted. Data-sharing (the type is bounded and plain)
+         measured no better than SHM here, so it stays OFF like the others. -->
     <data_writer profile_name="progress_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+          <max_blocking_time><sec>0</sec><nanosec>1000000</nanosec></max_blocking_time>
+        </reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

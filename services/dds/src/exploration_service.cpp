@@ -3,7 +3,6 @@
 // outboxes into DataWriters), one worker thread per running goal.
 #include "tactex/dds/exploration_service.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -89,17 +88,15 @@ class ExplorationService::Impl {
   std::thread dispatcher_;
 
   // Publisher wake-up. The control loop sets publish_flag_ and pays for a
-  // condition-variable notify only while the publisher sleeps. Progress comes
-  // once per control step, so the publisher sleeps until shortly before the
-  // next expected sample and polls across it: a futex wake-up costs about
-  // as much as the whole DDS path on these machines (docs/BENCHMARKS.md).
+  // condition-variable notify only while the publisher sleeps. Progress does
+  // not go through here (the loop writes it); contacts are batched into
+  // chunks for up to kPublishPeriod; events, the start and the end notify.
+  static constexpr std::chrono::milliseconds kPublishPeriod{10};
   std::mutex publish_mutex_;
   std::condition_variable publish_cv_;
   std::atomic<bool> publish_flag_{false};
   std::atomic<bool> publisher_sleeping_{false};
   std::atomic<bool> stop_publish_{false};
-  std::uint64_t last_progress_ns_ = 0;  // publisher thread only
-  double progress_period_ns_ = 0.0;     // publisher thread only: smoothed inter-arrival time
   std::thread publisher_;
 
   std::mutex status_mutex_;  // status writes are ordered per goal
@@ -245,14 +242,6 @@ void ExplorationService::Impl::NotifyDispatcher() {
   dispatch_cv_.notify_one();
 }
 
-namespace {
-std::uint64_t MonotonicNs() {  // the clock of the progress stamps
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-}  // namespace
-
 // any thread (the control loops): never blocks beyond a short mutex hand-off
 void ExplorationService::Impl::NotifyPublisher() {
   publish_flag_.store(true);  // seq_cst: pairs with publisher_sleeping_ below
@@ -264,29 +253,9 @@ void ExplorationService::Impl::NotifyPublisher() {
 
 void ExplorationService::Impl::WaitForPublishWork() {
   if (publish_flag_.exchange(false)) return;
-  // poll window around the next expected progress sample (periods 2..200 ms)
-  constexpr std::uint64_t kLeadNs = 250000, kTailNs = 500000;
-  const double period = progress_period_ns_;
-  if (last_progress_ns_ && period >= 2e6 && period <= 2e8) {
-    const std::uint64_t expected = last_progress_ns_ + static_cast<std::uint64_t>(period);
-    std::uint64_t now = MonotonicNs();
-    if (now + kLeadNs < expected) {
-      const auto until = Clock::now() + std::chrono::nanoseconds(expected - kLeadNs - now);
-      std::unique_lock<std::mutex> lock(publish_mutex_);
-      publisher_sleeping_.store(true);
-      publish_cv_.wait_until(lock, until, [this] { return publish_flag_.load(); });
-      publisher_sleeping_.store(false);
-      now = MonotonicNs();
-    }
-    while (now < expected + kTailNs) {
-      if (publish_flag_.exchange(false)) return;
-      std::this_thread::yield();
-      now = MonotonicNs();
-    }
-  }
   std::unique_lock<std::mutex> lock(publish_mutex_);
   publisher_sleeping_.store(true);
-  publish_cv_.wait_for(lock, std::chrono::milliseconds(10), [this] { return publish_flag_.load(); });
+  publish_cv_.wait_for(lock, kPublishPeriod, [this] { return publish_flag_.load(); });
   publisher_sleeping_.store(false);
   publish_flag_.store(false);
 }
@@ -413,6 +382,10 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   env.backend_options_yaml = config_.backend_options_yaml;
   env.control_period_s = config_.control_period_s;
   env.evaluate_quality = config_.evaluate_quality;
+  env.write_progress = [this, id = rec->id](const exploration::ProgressSample& p, std::uint64_t stamp) {
+    msg::Progress m = detail::ToIdl(id, p, stamp);
+    return progress_w_->write(&m);
+  };
   rec->box = std::make_shared<detail::GoalOutbox>();
   rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
                                                       [this] { NotifyPublisher(); });
@@ -630,21 +603,13 @@ void ExplorationService::Impl::PublishLoop() {
 // drains one goal's outbox into the writers; true when its result went out
 bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   detail::GoalOutbox& box = *rec->box;
-  bool executing = false, progress = false, done = false;
-  exploration::ProgressSample p;
-  std::uint64_t stamp = 0;
+  bool executing = false, done = false;
   std::vector<exploration::ContactPoint> cloud;
   std::deque<exploration::ReconfigurationEvent> events;
   GoalResult result;
   {
     std::lock_guard<std::mutex> lock(box.mutex);
     executing = box.executing && !rec->executing_published;
-    if (box.progress_dirty) {
-      p = box.progress;
-      stamp = box.progress_stamp_ns;
-      box.progress_dirty = false;
-      progress = true;
-    }
     cloud.swap(box.cloud);
     events.swap(box.events);
     if (box.done) {
@@ -655,15 +620,6 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   if (executing) {
     rec->executing_published = true;
     PublishStatus(rec, GoalState::kExecuting, ReasonCode::kNone, "exploring");
-  }
-  if (progress) {
-    msg::Progress m = detail::ToIdl(rec->id, p, stamp);
-    progress_w_->write(&m);
-    if (last_progress_ns_ && stamp > last_progress_ns_) {
-      const double d = static_cast<double>(stamp - last_progress_ns_);
-      progress_period_ns_ = progress_period_ns_ > 0.0 ? 0.8 * progress_period_ns_ + 0.2 * d : d;
-    }
-    last_progress_ns_ = std::max(last_progress_ns_, stamp);
   }
   constexpr std::size_t kChunk = 4096;
   for (std::size_t i = 0; i < cloud.size(); i += kChunk) {

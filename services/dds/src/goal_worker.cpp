@@ -28,19 +28,19 @@ GoalResult Aborted(ReasonCode code, const std::string& why) {
 
 }  // namespace
 
-// runs on the control loop's thread: copy, short lock, notify, return
+// runs on the control loop's thread: copy, short lock, notify, return.
+// Progress is written here directly: a hand-off to the publisher thread cost
+// a wake-up plus a second runnable thread on 2 cores (docs/BENCHMARKS.md).
 class GoalWorker::Observer final : public exploration::ExplorationObserver {
  public:
-  Observer(GoalOutbox* box, const std::function<void()>& notify) : box_(box), notify_(notify) {}
+  Observer(GoalOutbox* box, const std::function<void()>& notify, const WorkerEnv& env)
+      : box_(box), notify_(notify), env_(env) {}
   void OnProgress(const exploration::ProgressSample& p) override {
     history.push_back(p);
-    {
+    if (env_.write_progress && !env_.write_progress(p, MonotonicNs())) {
       std::lock_guard<std::mutex> lock(box_->mutex);
-      box_->progress = p;
-      box_->progress_stamp_ns = MonotonicNs();
-      box_->progress_dirty = true;
+      ++box_->dropped;
     }
-    notify_();
   }
   void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
     std::lock_guard<std::mutex> lock(box_->mutex);
@@ -68,6 +68,7 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
  private:
   GoalOutbox* box_;
   const std::function<void()>& notify_;
+  const WorkerEnv& env_;
 };
 
 GoalWorker::GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify)
@@ -125,7 +126,7 @@ GoalResult GoalWorker::Execute() {
   if (!st.ok()) return Aborted(ReasonCode::kBackendFault, "backend activate: " + st.ToString());
 
   exploration::Explorer explorer(hw, goal_.params, goal_.estimate);
-  Observer observer(box_.get(), notify_);
+  Observer observer(box_.get(), notify_, env_);
   explorer.AddObserver(&observer);
   {
     std::lock_guard<std::mutex> lock(box_->mutex);

@@ -18,15 +18,13 @@
 
 namespace tactex::dds::detail {
 
-/// Hand-over from one goal's control loop to the publisher.
+/// Hand-over from one goal's control loop to the publisher (progress is not
+/// here: the loop writes it itself, see WorkerEnv::write_progress).
 struct GoalOutbox {
   static constexpr std::size_t kMaxPendingPoints = 2000000;
   static constexpr std::size_t kMaxPendingEvents = 10000;
   std::mutex mutex;
   bool executing = false;          ///< the loop started (EXECUTING to publish)
-  bool progress_dirty = false;     ///< latest wins
-  exploration::ProgressSample progress;
-  std::uint64_t progress_stamp_ns = 0;
   std::vector<exploration::ContactPoint> cloud;  ///< not yet chunked
   std::deque<exploration::ReconfigurationEvent> events;
   bool done = false;               ///< result below is final
@@ -41,6 +39,10 @@ struct WorkerEnv {
   std::string backend_options_yaml;
   double control_period_s = 0.04;
   bool evaluate_quality = true;
+  /// Writes one progress sample (stamp: CLOCK_MONOTONIC ns) on the control
+  /// loop's thread; false when it was dropped. Must never wait for a reader:
+  /// a BEST_EFFORT KEEP_LAST(1) writer with a short max_blocking_time.
+  std::function<bool(const exploration::ProgressSample&, std::uint64_t)> write_progress;
 };
 
 class GoalWorker {
