@@ -18,6 +18,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "dds_participant.hpp"
+#include "idl_conversion.hpp"
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
 
@@ -105,7 +106,7 @@ void BigResult(int domain) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> l(m);
       got_ns = NowNs();
-      got_points = res.cloud().size();
+      got_points = res.cloud().step().size();
       cv.notify_all();
     }
   });
@@ -116,8 +117,9 @@ void BigResult(int domain) {
   });
   while (tdds::detail::MatchedReaders(w) == 0) std::this_thread::sleep_for(10ms);
   msg::Result res;
-  res.cloud().resize(100000);
-  for (std::size_t i = 0; i < res.cloud().size(); ++i) res.cloud()[i].x(static_cast<float>(i));
+  std::vector<exploration::ContactPoint> cloud(100000);
+  for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i].p_W.x() = static_cast<double>(i);
+  tdds::detail::ToIdl(cloud, &res.cloud());  // as the service converts it
   const std::size_t serialized = msg::Result::getCdrSerializedSize(res);
   std::vector<double> ms, write_ms;
   for (int rep = 0; rep < 20; ++rep) {

@@ -127,5 +127,54 @@ TEST(SafeDeserializer, MalformedPayloadIsDroppedAndCounted) {
   EXPECT_EQ(dropped.load(), 1u);
 }
 
+TEST(Conversion, ResultCloudRoundTripsThroughTheWire) {
+  GoalResult r;
+  r.id = NewGoalId();
+  r.state = GoalState::kSucceeded;
+  for (int i = 0; i < 5; ++i) {
+    exploration::ContactPoint c;
+    c.p_W = Eigen::Vector3d(0.1 * i, -0.2, 0.3 + i);
+    c.pad = i - 1;
+    c.step = 10 * i;
+    c.has_normal = i % 2 == 0;
+    c.n_W = Eigen::Vector3d(0.0, 0.6, 0.8);
+    r.cloud.push_back(c);
+  }
+  msg::Result m;
+  ToIdl(r, "client", &m);
+  msg::ResultPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(type.serialize(&m, &payload));
+  msg::Result in;
+  ASSERT_TRUE(type.deserialize(&payload, &in));
+  ASSERT_TRUE(ConsistentCloud(in.cloud()));
+  const GoalResult back = FromIdl(in);
+  ASSERT_EQ(back.cloud.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_TRUE(back.cloud[i].p_W.isApprox(r.cloud[i].p_W, 1e-6)) << i;
+    EXPECT_EQ(back.cloud[i].pad, r.cloud[i].pad);
+    EXPECT_EQ(back.cloud[i].step, r.cloud[i].step);
+    EXPECT_EQ(back.cloud[i].has_normal, r.cloud[i].has_normal);
+    EXPECT_TRUE(back.cloud[i].n_W.isApprox(r.cloud[i].n_W, 1e-6));
+  }
+  // a reused sample shrinks to the next, smaller cloud
+  r.cloud.resize(2);
+  ToIdl(r, "client", &m);
+  EXPECT_EQ(FromIdl(m).cloud.size(), 2u);
+}
+
+TEST(Conversion, InconsistentResultCloudIsRefused) {
+  std::vector<exploration::ContactPoint> cloud(3);
+  msg::CloudArrays m;
+  ToIdl(cloud, &m);
+  EXPECT_TRUE(ConsistentCloud(m));
+  m.xyz().pop_back();  // 8 coordinates for 3 points
+  EXPECT_FALSE(ConsistentCloud(m));
+  EXPECT_TRUE(FromIdl(m).empty());
+  ToIdl(cloud, &m);
+  m.has_normal()[1] = 2;  // not a flag
+  EXPECT_FALSE(ConsistentCloud(m));
+}
+
 }  // namespace
 }  // namespace tactex::dds::detail

@@ -90,6 +90,8 @@ class Participant {
     return MakeReader(TopicFor<PubSubType>(topic), profile, listener, tune);
   }
   std::uint64_t malformed() const { return malformed_.load(); }
+  /// A sample that deserialized but is inconsistent (dropped by the caller).
+  void CountMalformed() { malformed_.fetch_add(1); }
 
  private:
   template <class PubSubType>

@@ -156,6 +156,10 @@ void ExplorationClient::Impl::OnResult(fdds::DataReader* r) {
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
     if (!info.valid_data) continue;
+    if (!detail::ConsistentCloud(m.cloud())) {  // arrays of different lengths: dropped, counted
+      part_->CountMalformed();
+      continue;
+    }
     GoalResult res = detail::FromIdl(m);
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -171,6 +171,53 @@ exploration::ContactPoint FromIdl(const msg::CloudPoint& m) {
   return c;
 }
 
+// resize and assign in place: a reused sample keeps its (warm) capacity
+void ToIdl(const std::vector<exploration::ContactPoint>& cloud, msg::CloudArrays* out) {
+  const std::size_t n = cloud.size();
+  out->xyz().resize(3 * n);
+  out->normals().resize(3 * n);
+  out->has_normal().resize(n);
+  out->pad().resize(n);
+  out->step().resize(n);
+  float* xyz = out->xyz().data();
+  float* nrm = out->normals().data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const exploration::ContactPoint& c = cloud[i];
+    for (int k = 0; k < 3; ++k) {
+      xyz[3 * i + k] = static_cast<float>(c.p_W[k]);
+      nrm[3 * i + k] = static_cast<float>(c.n_W[k]);
+    }
+    out->has_normal()[i] = c.has_normal ? 1 : 0;
+    out->pad()[i] = static_cast<std::int16_t>(c.pad);
+    out->step()[i] = c.step;
+  }
+}
+
+bool ConsistentCloud(const msg::CloudArrays& m) {
+  const std::size_t n = m.step().size();
+  if (m.xyz().size() != 3 * n || m.normals().size() != 3 * n || m.has_normal().size() != n || m.pad().size() != n)
+    return false;
+  return std::all_of(m.has_normal().begin(), m.has_normal().end(), [](std::uint8_t b) { return b <= 1; });
+}
+
+std::vector<exploration::ContactPoint> FromIdl(const msg::CloudArrays& m) {
+  std::vector<exploration::ContactPoint> cloud;
+  if (!ConsistentCloud(m)) return cloud;
+  const std::size_t n = m.step().size();
+  cloud.resize(n);
+  const float* xyz = m.xyz().data();
+  const float* nrm = m.normals().data();
+  for (std::size_t i = 0; i < n; ++i) {
+    exploration::ContactPoint& c = cloud[i];
+    c.p_W = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    c.n_W = Eigen::Vector3d(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+    c.has_normal = m.has_normal()[i] != 0;
+    c.pad = m.pad()[i];
+    c.step = m.step()[i];
+  }
+  return cloud;
+}
+
 msg::ReconfigurationEvent ToIdl(const GoalId& id, std::uint32_t seq, const exploration::ReconfigurationEvent& e) {
   msg::ReconfigurationEvent m;
   m.goal_id(id);
@@ -220,9 +267,7 @@ void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out) 
   m.loop_step_mean_us(r.loop_step_mean_us);
   m.loop_step_max_us(r.loop_step_max_us);
   m.dropped_samples(r.dropped_samples);
-  m.cloud().clear();
-  m.cloud().reserve(r.cloud.size());
-  for (const auto& c : r.cloud) m.cloud().push_back(ToIdl(c));
+  ToIdl(r.cloud, &m.cloud());
   m.history().clear();
   m.history().reserve(r.history.size());
   for (const auto& p : r.history) {
@@ -269,8 +314,7 @@ GoalResult FromIdl(const msg::Result& m) {
   r.loop_step_mean_us = m.loop_step_mean_us();
   r.loop_step_max_us = m.loop_step_max_us();
   r.dropped_samples = m.dropped_samples();
-  r.cloud.reserve(m.cloud().size());
-  for (const auto& c : m.cloud()) r.cloud.push_back(FromIdl(c));
+  r.cloud = FromIdl(m.cloud());
   for (const auto& row : m.history()) {
     exploration::ProgressSample p;
     p.step = row.step();

@@ -2,6 +2,7 @@
 // Private: the one place where IDL wire types and core types meet.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "tactex/dds/protocol.hpp"
 #include "tactex_msgs.h"
@@ -29,7 +30,15 @@ exploration::ContactPoint FromIdl(const msg::CloudPoint& m);
 msg::ReconfigurationEvent ToIdl(const GoalId& id, std::uint32_t seq, const exploration::ReconfigurationEvent& e);
 exploration::ReconfigurationEvent FromIdl(const msg::ReconfigurationEvent& m);
 
+/// The result's cloud as parallel arrays; `out` keeps its capacity.
+void ToIdl(const std::vector<exploration::ContactPoint>& cloud, msg::CloudArrays* out);
+/// Every array holds the same number of points and has_normal is 0 or 1.
+bool ConsistentCloud(const msg::CloudArrays& m);
+/// Empty unless ConsistentCloud(m).
+std::vector<exploration::ContactPoint> FromIdl(const msg::CloudArrays& m);
+
 void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out);
+/// The cloud is empty unless ConsistentCloud(m.cloud()): check that first.
 GoalResult FromIdl(const msg::Result& m);
 
 msg::ServiceInfo ToIdl(const ServiceDescription& d);
