@@ -154,6 +154,12 @@ void StalledSubscriber(int domain) {
   };
   run();  // warm-up
   const tdds::GoalResult free_run = run();
+  // the loop writes progress itself: one more progress reader (not stalled)
+  // costs it one more send per step, separately from any stall
+  tdds::detail::Participant extra(domain, tdds::DefaultQosProfileFile(), "extra");
+  extra.Reader<msg::ProgressPubSubType>(tdds::detail::TopicName(name, "progress"), "progress_reader", nullptr);
+  std::this_thread::sleep_for(1s);
+  const tdds::GoalResult extra_run = run();
   tdds::detail::Participant stalled(domain, tdds::DefaultQosProfileFile(), "stalled");
   auto stall = [](fdds::DataReaderQos& q) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
@@ -169,10 +175,10 @@ void StalledSubscriber(int domain) {
   stalled.Reader<msg::ResultPubSubType>(TopicName(name, "result"), "result_reader", nullptr, stall);
   std::this_thread::sleep_for(1s);
   const tdds::GoalResult stalled_run = run();
-  std::printf("control-loop step (stub, unpaced, %d steps): free %.1f us mean, stalled subscriber %.1f us mean"
-              " (goal wall time %.3f s vs %.3f s)\n",
-              free_run.steps, free_run.loop_step_mean_us, stalled_run.loop_step_mean_us, free_run.wall_time_s,
-              stalled_run.wall_time_s);
+  std::printf("control-loop step (stub, unpaced, %d steps): free %.1f us mean, one more progress reader %.1f us,"
+              " plus a stalled subscriber on every topic %.1f us mean (goal wall time %.3f / %.3f / %.3f s)\n",
+              free_run.steps, free_run.loop_step_mean_us, extra_run.loop_step_mean_us, stalled_run.loop_step_mean_us,
+              free_run.wall_time_s, extra_run.wall_time_s, stalled_run.wall_time_s);
 }
 
 }  // namespace
