@@ -10,7 +10,12 @@ the surface has no hidden inner shells (the seams keep sub-triangle gaps only).
 Object frame: origin at the handset's centre, x along its length (ear cup at
 -x), y across, z up (handle on top, cups below). Units: metres.
 
-Usage: scripts/make_telephone_receiver.py [output.obj]
+Usage: scripts/make_telephone_receiver.py [output.obj] [N_U,N_V]
+
+N_U, N_V: latitude and longitude segments per part (default 14,28: 1760
+triangles; the true surface lies within 0.85 mm of the mesh, mean 0.15 mm).
+20,40 (3638 triangles, within 0.42 mm) costs the simulation ~15 % more per
+control period (docs/BENCHMARKS.md).
 """
 import math
 import os
@@ -22,7 +27,7 @@ PARTS = [
     ("ear_cup", (-0.070, 0.0, -0.010), (0.028, 0.028, 0.017), 0.3, 1.0),
     ("mouth_cup", (0.070, 0.0, -0.010), (0.025, 0.025, 0.016), 0.3, 1.0),
 ]
-N_U, N_V = 20, 40  # latitude, longitude segments per part
+N_U, N_V = 14, 28  # latitude, longitude segments per part (see the usage)
 
 
 def spow(x, e):
@@ -73,6 +78,14 @@ def tessellate(part):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "models", "objects", "telephone_receiver.obj")
+    if len(sys.argv) > 2:
+        global N_U, N_V
+        try:
+            N_U, N_V = (int(x) for x in sys.argv[2].split(","))
+        except ValueError:
+            sys.exit("N_U,N_V: two integers, e.g. 14,28 (got %r)" % sys.argv[2])
+        if not (4 <= N_U <= 200 and 6 <= N_V <= 400):
+            sys.exit("N_U,N_V: N_U in [4, 200], N_V in [6, 400] (got %d,%d)" % (N_U, N_V))
     all_v, all_t = [], []
     for k, part in enumerate(PARTS):
         verts, tris = tessellate(part)

@@ -95,11 +95,13 @@ void BM_SimControlPeriod_ReceiverMesh(benchmark::State& s) { Run(s, "receiver_cl
 void BM_SimControlPeriod_Sphere_Substeps40(benchmark::State& s) { Run(s, "sphere_r50_close", "substeps: 40"); }
 void BM_SimControlPeriod_Sphere_Direct2(benchmark::State& s) { Run(s, "sphere_r50_close", "{solver: direct, substeps: 2}"); }
 
-void BM_SimControlPeriod_Sphere_Opts(benchmark::State& s) {
+// TACTEX_SIM_OPTIONS (backend options) on TACTEX_BENCH_SCENE (default the sphere)
+void BM_SimControlPeriod_Opts(benchmark::State& s) {
   const char* o = std::getenv("TACTEX_SIM_OPTIONS");
-  Run(s, "sphere_r50_close", o ? o : "");
+  const char* scene = std::getenv("TACTEX_BENCH_SCENE");
+  Run(s, scene ? scene : "sphere_r50_close", o ? o : "");
 }
-BENCHMARK(BM_SimControlPeriod_Sphere_Opts)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimControlPeriod_Opts)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Sphere)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_Cylinder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimControlPeriod_ReceiverMesh)->Unit(benchmark::kMicrosecond);

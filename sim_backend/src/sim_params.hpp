@@ -33,7 +33,7 @@ struct SimParams {
   double contact_max_correcting_vel = 0.05;  ///< dWorldSetContactMaxCorrectingVel [m/s], [0, 100]
   double contact_surface_layer = 0.0005;     ///< allowed penetration [m], [0, 0.01]
   double friction = 0.6;                     ///< Coulomb coefficient mu, [0, 100]
-  int max_contacts_per_pair = 4;             ///< [1, 64]
+  int max_contacts_per_pair = 3;             ///< [1, 64] (4: +5-10 % CPU on meshes)
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators
   double rcp_max_force = 5.0;     ///< default fingertip virtual actuator force per axis [N], (0, 1e4]

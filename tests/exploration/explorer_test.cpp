@@ -2,6 +2,8 @@
 // ODE simulation (plugin "sim") when it is built.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
 #include <ostream>
 #include <string>
 #include <thread>
@@ -215,9 +217,9 @@ namespace {
 
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
-// 2500 steps with the default parameters. Each floor is set a little below what
-// the defaults really reach (docs/RESULTS.md: 0.682 and 0.777), not at the
-// issue's goals (0.90 and 0.80).
+// 2500 steps with the default parameters, five start poses. Each floor is set
+// a little below the mean the defaults really reach (docs/RESULTS.md: 0.793 and
+// 0.699), not at the goals (0.90 and 0.80).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -227,7 +229,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.65, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.76, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -235,7 +237,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Cylinder() {
-  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.72, 13};
+  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.66, 13};
   c.object.kind = hal::ObjectSpec::Kind::kCylinder;
   c.object.radius = 0.03;
   c.object.length = 0.09;
@@ -251,22 +253,33 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   if (std::find(available.begin(), available.end(), "sim") == available.end())
     GTEST_SKIP() << "sim backend not built";
   const FloorCase& c = GetParam();
-  auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
-  hal::BackendConfig cfg;
-  cfg.hand = Hand();
-  cfg.object = c.object;
-  ASSERT_TRUE(hw->Configure(cfg).ok());
-  ASSERT_TRUE(hw->Activate().ok());
-  Explorer ex(*hw, ExplorationParams{}, EstimateFromObject(c.object));
-  ASSERT_TRUE(ex.Run().ok());
-  ASSERT_NE(hw->ground_truth(), nullptr);
-  const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
-  RecordProperty("coverage", std::to_string(q.coverage));
-  EXPECT_GE(q.coverage, c.coverage_floor) << c.name;
-  EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
-  EXPECT_LT(q.mean_distance, 0.002);
-  EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large,
-            c.max_reconfigurations);
+  // one run is a sample of a chaotic process (coverage 0.36-0.72 for 4 mm of
+  // start pose): the floor is on the mean over five start poses
+  double sum = 0.0;
+  const double standoffs[] = {0.054, 0.057, 0.060, 0.063, 0.066};
+  for (double standoff : standoffs) {
+    auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
+    hal::BackendConfig cfg;
+    cfg.hand = Hand();
+    cfg.object = c.object;
+    ASSERT_TRUE(hw->Configure(cfg).ok());
+    ASSERT_TRUE(hw->Activate().ok());
+    ExplorationParams params;
+    params.init.standoff = standoff;
+    Explorer ex(*hw, params, EstimateFromObject(c.object));
+    ASSERT_TRUE(ex.Run().ok());
+    ASSERT_NE(hw->ground_truth(), nullptr);
+    const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
+    std::printf("%s standoff %.3f: coverage %.3f\n", c.name, standoff, q.coverage);
+    sum += q.coverage;
+    EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
+    EXPECT_LT(q.mean_distance, 0.002);
+    EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large,
+              c.max_reconfigurations);
+  }
+  const double mean = sum / std::size(standoffs);
+  RecordProperty("mean_coverage", std::to_string(mean));
+  EXPECT_GE(mean, c.coverage_floor) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder()),
