@@ -4,7 +4,12 @@ the exploration service, with the potential field strategy and with the naive
 baseline, plots each run and writes results.md and results.json.
 
 usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
-                             [--no-baseline] [--tactex PATH]
+                             [--no-baseline] [--poses K] [--tactex PATH]
+
+--poses K (K >= 2) also runs every scene and strategy from K start poses (the
+initial TCP standoff spread over 5.4-6.6 cm) and writes poses.md / poses.json:
+coverage mean, standard deviation, min and max per scene. One run is a sample of
+a chaotic process; the mean over poses is the figure to compare.
 """
 import argparse
 import concurrent.futures as cf
@@ -25,15 +30,17 @@ def run(cmd, log_path):
         return rc, time.time() - t0
 
 
-def explore(tactex, scene, outdir, steps, strategy):
+def explore(tactex, scene, outdir, steps, strategy, standoff=None):
     os.makedirs(outdir, exist_ok=True)
     cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--quiet"]
     if steps:
         cmd += ["--steps", str(steps)]
     if strategy != "field":
         cmd += ["--strategy", strategy]
+    if standoff is not None:
+        cmd += ["--param", "init.standoff=%.4f" % standoff]
     rc, wall = run(cmd, os.path.join(outdir, "explore.log"))
-    if rc == 0:
+    if rc == 0 and standoff is None:
         subprocess.call([sys.executable, os.path.join(HERE, "tactex_plot.py"), outdir],
                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     report = {}
@@ -87,6 +94,33 @@ def write_tables(out, rows):
     return "\n".join(lines)
 
 
+def standoffs(k):
+    return [0.054 + 0.012 * i / (k - 1) for i in range(k)]
+
+
+def write_poses(out, results, jobs, k):
+    by = {}
+    for r in results:
+        cov = r["report"].get("coverage_5mm")
+        by.setdefault((r["scene"], r["strategy"]), []).append(cov if r["rc"] == 0 else None)
+    rows, lines = [], ["| scene | strategy | runs | coverage mean | sd | min | max |", "|" + "---|" * 7]
+    for key in jobs:
+        v = [c for c in by.get(key, []) if c is not None]
+        if not v:
+            continue
+        m = sum(v) / len(v)
+        sd = (sum((c - m) ** 2 for c in v) / max(1, len(v) - 1)) ** 0.5
+        rows.append({"scene": key[0], "strategy": key[1], "runs": len(v), "failed": len(by[key]) - len(v),
+                     "coverage_mean": m, "coverage_sd": sd, "coverage_min": min(v), "coverage_max": max(v)})
+        lines.append("| %s | %s | %d | %.1f %% | %.1f | %.1f %% | %.1f %% |" % (
+            key[0], key[1], len(v), 100 * m, 100 * sd, 100 * min(v), 100 * max(v)))
+    with open(os.path.join(out, "poses.json"), "w") as f:
+        json.dump({"standoffs_m": standoffs(k), "rows": rows}, f, indent=2)
+    with open(os.path.join(out, "poses.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="experiments")
@@ -94,8 +128,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--scenes", default="", help="comma-separated subset of scene names")
     ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--poses", type=int, default=0, help="also run K start poses per scene (K >= 2)")
     ap.add_argument("--tactex", default=os.path.join(ROOT, "build", "apps", "tactex"))
     a = ap.parse_args()
+    if a.poses != 0 and not 2 <= a.poses <= 20:
+        ap.error("--poses must be 0 (off) or in [2, 20]")
     if a.steps < 0 or a.steps > 100000:
         ap.error("--steps must be in [0, 100000]")
     if a.jobs < 1 or a.jobs > 64:
@@ -123,7 +160,17 @@ def main():
     rows = [row(r, catalogue) for r in results]
     print(write_tables(a.out, rows))
     print("results written to %s/results.md and results.json" % a.out)
-    return 0 if all(r["rc"] == 0 for r in results) else 1
+    ok = all(r["rc"] == 0 for r in results)
+    if a.poses:
+        pose_runs = []
+        with cf.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            futs = [pool.submit(explore, a.tactex, s, os.path.join(a.out, "poses", st, "%s_%.4f" % (s, d)),
+                                a.steps, st, d) for s, st in jobs for d in standoffs(a.poses)]
+            pose_runs = [f.result() for f in futs]
+        print(write_poses(a.out, pose_runs, jobs, a.poses))
+        print("start-pose statistics written to %s/poses.md and poses.json" % a.out)
+        ok = ok and all(r["rc"] == 0 for r in pose_runs)
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
