@@ -1,9 +1,13 @@
 // tactex_bench_dds: figures of the DDS service on one host (docs/BENCHMARKS.md).
 //  1. progress latency service -> client (CLOCK_MONOTONIC stamp in the sample)
-//  2. time to deliver a 10^5-point result sample (write -> taken by a reader)
+//  2. time to deliver a 10^5-point result sample (write -> taken by a reader
+//     in a second process, as a client on the same host)
 //  3. control-loop step time with and without a stalled subscriber
 // Intraprocess delivery is switched off so samples cross the shared-memory
 // transport as between two processes.
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -21,6 +25,7 @@
 #include "idl_conversion.hpp"
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
+#include "warm_heap_reserve.hpp"
 
 namespace tdds = tactex::dds;
 namespace msg = tactex::msg;
@@ -82,64 +87,113 @@ void ProgressLatency(int domain) {
               Pct(lat_us, 0.5), Pct(lat_us, 0.99), Pct(lat_us, 1.0));
 }
 
-void BigResult(int domain) {
-  tdds::detail::Participant pub(domain, tdds::DefaultQosProfileFile(), "bench-pub");
-  tdds::detail::Participant sub(domain, tdds::DefaultQosProfileFile(), "bench-sub");
-  const std::string topic = "tactex/bench/result";
-  // sized like the service's (keyed: one instance per goal); the defaults
-  // (10 instances) made every write after the 10th fail
+constexpr int kResultReps = 20;
+const char* const kResultTopic = "tactex/bench/result";
+
+// sized like the service's (keyed: one instance per goal); the defaults
+// (10 instances) made every write after the 10th fail
+template <class Qos>
+void KeepResults(Qos& q) {
   const int keep = 64;
-  fdds::DataWriter* w = pub.Writer<msg::ResultPubSubType>(topic, "result_writer", [keep](fdds::DataWriterQos& q) {
-    q.resource_limits().max_instances = keep;
-    q.resource_limits().max_samples_per_instance = 1;
-    q.resource_limits().max_samples = keep;
-  });
+  q.resource_limits().max_instances = keep;
+  q.resource_limits().max_samples_per_instance = 1;
+  q.resource_limits().max_samples = keep;
+}
+
+// the client side of the result part, in its own process (as a client on the
+// same host: its own payload pools and mapping of the writer's SHM segment).
+// Prints "<taken CLOCK_MONOTONIC ns> <points>" per taken result.
+int ResultReader(int domain) {
+  tdds::detail::Participant sub(domain, tdds::DefaultQosProfileFile(), "bench-sub");
   std::mutex m;
   std::condition_variable cv;
-  std::uint64_t got_ns = 0;
-  std::size_t got_points = 0;
+  int taken_count = 0;
   msg::Result taken;  // reused, as the client does
   tdds::detail::NotifyListener listener([&](fdds::DataReader* r) {
-    msg::Result& res = taken;
     fdds::SampleInfo info;
-    while (r->take_next_sample(&res, &info) == tdds::detail::ReturnCode_t::RETCODE_OK) {
+    while (r->take_next_sample(&taken, &info) == tdds::detail::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      std::printf("%llu %zu\n", static_cast<unsigned long long>(NowNs()), taken.cloud().step().size());
+      std::fflush(stdout);
       std::lock_guard<std::mutex> l(m);
-      got_ns = NowNs();
-      got_points = res.cloud().step().size();
+      ++taken_count;
       cv.notify_all();
     }
   });
-  sub.Reader<msg::ResultPubSubType>(topic, "result_reader", &listener, [keep](fdds::DataReaderQos& q) {
-    q.resource_limits().max_instances = keep;
-    q.resource_limits().max_samples_per_instance = 1;
-    q.resource_limits().max_samples = keep;
-  });
+  fdds::DataReader* reader = sub.Reader<msg::ResultPubSubType>(kResultTopic, "result_reader", &listener,
+                                                               [](fdds::DataReaderQos& q) { KeepResults(q); });
+  // both sides matched: the first result is then not a discovery race
+  while (tdds::detail::MatchedWriters(reader) == 0) std::this_thread::sleep_for(10ms);
+  std::printf("ready\n");
+  std::fflush(stdout);
+  std::unique_lock<std::mutex> l(m);
+  cv.wait_for(l, 120s, [&] { return taken_count >= kResultReps; });
+  return 0;
+}
+
+// one line from the reader process, or false after `timeout_ms`
+bool ReadLine(FILE* f, int fd, int timeout_ms, char* buf, int n) {
+  pollfd p{fd, POLLIN, 0};
+  if (poll(&p, 1, timeout_ms) <= 0) return false;
+  return std::fgets(buf, n, f) != nullptr;
+}
+
+// `warm`: as the service, keep a resident heap block for the next result's
+// payload (refilled after each result, outside the timed write -> take)
+void BigResult(int domain, const char* self, bool warm) {
+  int out[2];
+  if (pipe(out) != 0) return;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+  posix_spawn_file_actions_addclose(&fa, out[0]);
+  const std::string dom = std::to_string(domain);
+  char* args[] = {const_cast<char*>(self), const_cast<char*>("result-reader"), const_cast<char*>(dom.c_str()), nullptr};
+  pid_t child = 0;
+  if (posix_spawn(&child, "/proc/self/exe", &fa, nullptr, args, environ) != 0) {
+    std::printf("cannot start the reader process\n");
+    return;
+  }
+  close(out[1]);
+  FILE* from_reader = fdopen(out[0], "r");
+  tdds::detail::Participant pub(domain, tdds::DefaultQosProfileFile(), "bench-pub");
+  fdds::DataWriter* w = pub.Writer<msg::ResultPubSubType>(kResultTopic, "result_writer",
+                                                         [](fdds::DataWriterQos& q) { KeepResults(q); });
   while (tdds::detail::MatchedReaders(w) == 0) std::this_thread::sleep_for(10ms);
+  char line[128];
+  if (!ReadLine(from_reader, out[0], 20000, line, sizeof line)) std::printf("reader not ready\n");
   msg::Result res;
   std::vector<exploration::ContactPoint> cloud(100000);
   for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i].p_W.x() = static_cast<double>(i);
   tdds::detail::ToIdl(cloud, &res.cloud());  // as the service converts it
   const std::size_t serialized = msg::Result::getCdrSerializedSize(res);
+  tdds::detail::WarmHeapReserve reserve(warm ? tdds::ServiceConfig{}.result_warm_reserve_mb << 20 : 0);
+  reserve.Refill();
   std::vector<double> ms, write_ms;
-  for (int rep = 0; rep < 20; ++rep) {
+  std::size_t got_points = 0;
+  for (int rep = 0; rep < kResultReps; ++rep) {
     res.goal_id()[0] = static_cast<std::uint8_t>(rep);
-    std::unique_lock<std::mutex> l(m);
-    got_ns = 0;
-    l.unlock();
     msg::Result key;  // as the service does: register with the key alone
     key.goal_id(res.goal_id());
     const fdds::InstanceHandle_t h = w->register_instance(&key);
     const std::uint64_t t0 = NowNs();
     if (!w->write(&res, h)) std::printf("write %d failed\n", rep);
     write_ms.push_back((NowNs() - t0) * 1e-6);
-    l.lock();
-    cv.wait_for(l, 10s, [&] { return got_ns != 0; });
-    if (got_ns) ms.push_back((got_ns - t0) * 1e-6);
+    unsigned long long got_ns = 0;
+    if (!ReadLine(from_reader, out[0], 10000, line, sizeof line) ||
+        std::sscanf(line, "%llu %zu", &got_ns, &got_points) != 2)
+      continue;
+    ms.push_back((got_ns - t0) * 1e-6);
+    reserve.Refill(serialized);
   }
-  std::printf("10^5-point result (%zu points, %.1f MB serialized): p50 %.2f ms, max %.2f ms, %zu of 20 taken"
-              " (write() call p50 %.2f ms)\n", got_points, static_cast<double>(serialized) / 1e6, Pct(ms, 0.5),
-              Pct(ms, 1.0), ms.size(), Pct(write_ms, 0.5));
+  std::printf("10^5-point result (%zu points, %.1f MB serialized, reader in another process, %s): p50 %.2f ms,"
+              " first %.2f ms, max %.2f ms, %zu of %d taken (write() call p50 %.2f ms, first %.2f ms)\n",
+              got_points, static_cast<double>(serialized) / 1e6,
+              warm ? "warm writer heap" : "no warm reserve", Pct(ms, 0.5), ms.empty() ? 0.0 : ms.front(),
+              Pct(ms, 1.0), ms.size(), kResultReps, Pct(write_ms, 0.5), write_ms.front());
+  fclose(from_reader);
+  int status = 0;
+  waitpid(child, &status, 0);
 }
 
 void StalledSubscriber(int domain) {
@@ -183,7 +237,9 @@ void StalledSubscriber(int domain) {
 
 }  // namespace
 
-// tactex_bench_dds [latency] [result] [stall]: the named parts only (default all)
+// tactex_bench_dds [latency] [result] [result-cold] [stall]: the named parts
+// only (default all but result-cold, the result without the warm reserve);
+// `result-reader DOMAIN` is the result part's reader process (started by it)
 int main(int argc, char** argv) {
   auto want = [&](const char* part) {
     if (argc < 2) return true;
@@ -194,9 +250,11 @@ int main(int argc, char** argv) {
   eprosima::fastrtps::LibrarySettingsAttributes lib;
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  if (argc == 3 && std::string(argv[1]) == "result-reader") return ResultReader(std::atoi(argv[2]));
   const int domain = 1 + static_cast<int>(getpid() % 200);
   if (want("latency")) ProgressLatency(domain);
-  if (want("result")) BigResult(domain);
+  if (want("result")) BigResult(domain, argv[0], true);
+  if (argc >= 2 && want("result-cold")) BigResult(domain, argv[0], false);
   if (want("stall")) StalledSubscriber(domain);
   return 0;
 }

@@ -10,6 +10,7 @@ add_library(tactex_dds SHARED
   src/goal_worker.cpp
   src/exploration_service.cpp
   src/exploration_client.cpp
+  src/warm_heap_reserve.cpp
 )
 tactex_layer_library(tactex_dds dds)
 target_link_libraries(tactex_dds

@@ -1,7 +1,12 @@
 // IDL <-> core conversion, goal validation and the wrapped deserializer,
 // without a network.
+#include <sys/resource.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +14,8 @@
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
 #include "tactex/dds/param_overrides.hpp"
+#include "tactex/dds/service_config.hpp"
+#include "warm_heap_reserve.hpp"
 
 namespace tactex::dds::detail {
 namespace {
@@ -174,6 +181,39 @@ TEST(Conversion, InconsistentResultCloudIsRefused) {
   ToIdl(cloud, &m);
   m.has_normal()[1] = 2;  // not a flag
   EXPECT_FALSE(ConsistentCloud(m));
+}
+
+long MinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_minflt;
+}
+
+// a result-sized payload allocated (calloc, as Fast DDS does) and written in
+// the thread that refilled the reserve lands on resident pages
+TEST(WarmHeapReserve, NextLargePayloadFindsResidentPages) {
+  constexpr std::size_t kPayload = 3u << 20;  // a 10^5-point result
+  WarmHeapReserve reserve(4u << 20);
+  reserve.Refill(kPayload);
+  const long before = MinorFaults();
+  // volatile: the compiler may not elide the allocation and the writes
+  char* volatile p = static_cast<char*>(std::calloc(kPayload, 1));
+  ASSERT_NE(p, nullptr);
+  std::memset(p, 1, kPayload);
+  const long faults = MinorFaults() - before;
+  std::free(p);
+  EXPECT_LT(faults, 50) << "fresh memory would take ~" << kPayload / 4096 << " page faults";
+}
+
+TEST(ServiceConfigTest, WarmReserveIsConfigurableAndBounded) {
+  EXPECT_EQ(ParseServiceConfig("result_warm_reserve_mb: 0").result_warm_reserve_mb, 0);
+  EXPECT_EQ(ServiceConfig{}.result_warm_reserve_mb, 8);
+  try {
+    ParseServiceConfig("result_warm_reserve_mb: -1").Validate();
+    FAIL() << "a negative reserve was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("result_warm_reserve_mb"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -39,8 +39,11 @@ RunLog RunGoal(const std::string& backend, const GoalSpec& goal) {
   run.result = *res;
   EXPECT_TRUE(Eventually([&] {
     std::lock_guard<std::mutex> l(rec.m);
-    return rec.chunks[id].size() == res->cloud_chunks && rec.events[id].size() == res->events.size();
-  })) << "chunks or events missing";
+    // the client wakes WaitForEnd before it runs the status callback
+    const auto& states = rec.states[id];
+    return rec.chunks[id].size() == res->cloud_chunks && rec.events[id].size() == res->events.size() &&
+           !states.empty() && IsTerminal(states.back());
+  })) << "chunks, events or the end state missing";
   std::lock_guard<std::mutex> l(rec.m);
   run.states = rec.states[id];
   run.chunks = rec.chunks[id];

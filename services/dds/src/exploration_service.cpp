@@ -18,6 +18,7 @@
 #include "idl_conversion.hpp"
 #include "service_state.hpp"
 #include "tactex/hal/hardware_handle.hpp"
+#include "warm_heap_reserve.hpp"
 
 namespace tactex::dds {
 
@@ -101,11 +102,16 @@ class ExplorationService::Impl {
 
   std::mutex status_mutex_;  // status writes are ordered per goal
   msg::Result result_sample_;  // reused: the full cloud is large
+  // resident heap for the next result's payload, refilled by the publisher
+  // thread (where write() allocates it) after each result
+  detail::WarmHeapReserve result_reserve_;
+  std::atomic<std::size_t> last_result_bytes_{0};
   std::string host_;
 };
 
 ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
-    loader_(config_.plugin_paths) {
+    loader_(config_.plugin_paths),
+    result_reserve_(static_cast<std::size_t>(std::max(0, config_.result_warm_reserve_mb)) << 20) {
   config_.Validate();
   if (config_.urdf_path.empty()) config_.urdf_path = DefaultUrdfFile();
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
@@ -567,6 +573,7 @@ void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResul
   key.client_id(result_sample_.client_id());
   const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
   result_w_->write(&result_sample_, h);
+  last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
 }
 
 // under mutex_
@@ -577,6 +584,7 @@ void ExplorationService::Impl::MarkEnded(const RecordPtr& rec) {
 }
 
 void ExplorationService::Impl::PublishLoop() {
+  result_reserve_.Refill();
   while (true) {
     WaitForPublishWork();
     const bool stop = stop_publish_.load();
@@ -592,7 +600,11 @@ void ExplorationService::Impl::PublishLoop() {
       active_.erase(std::remove_if(active_.begin(), active_.end(), [](const RecordPtr& r) { return r->result_published; }),
                     active_.end());
     }
-    if (any_finished) NotifyDispatcher();
+    if (any_finished) {
+      NotifyDispatcher();
+      // after the results and end states went out: ready for the next result
+      result_reserve_.Refill(last_result_bytes_.load());
+    }
     if (stop) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (active_.empty()) break;

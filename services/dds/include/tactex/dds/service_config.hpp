@@ -25,6 +25,10 @@ struct ServiceConfig {
   double max_object_extent = 2.0;       ///< largest estimate/scene extent [m]
   double control_period_s = 0.04;       ///< T [s]
   bool evaluate_quality = true;         ///< compute coverage etc. when ground truth exists
+  /// Resident free heap the publisher keeps for the next result's payload
+  /// [MiB], 0..1024 (grows to 1.25x the last result); 0 off. Nonzero sets
+  /// glibc's mmap threshold (32 MiB) and trim threshold (128 MiB) process-wide.
+  int result_warm_reserve_mb = 8;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };
