@@ -164,6 +164,38 @@ TEST(DeadlockDetector, FiresOnAStalledTraceNotOnAMovingOne) {
   EXPECT_LT(first_stall, 200);
 }
 
+// a fingertip jittering 2 mm back and forth each period while the TCP creeps:
+// instantaneous speed 0.05 m/s, no progress; the windowed meter sees it still
+TEST(SpeedMeter, JitterInPlaceReadsStillAndSteadyMotionKeepsItsSpeed) {
+  SpeedMeter instant(1), windowed(12);
+  const double dt = 0.04;
+  double tcp = -1, rcp = -1, tcp12 = -1, rcp12 = -1;
+  std::vector<Eigen::Vector3d> p(2);
+  for (int k = 0; k < 40; ++k) {
+    p[0] = Eigen::Vector3d((k % 2) * 0.002, 0, 0);       // jitter
+    p[1] = Eigen::Vector3d(0, 0, 0.0001 * k);             // TCP at 2.5 mm/s
+    const bool a = instant.Update(p, dt, &tcp, &rcp), b = windowed.Update(p, dt, &tcp12, &rcp12);
+    EXPECT_EQ(a, k > 0);
+    EXPECT_EQ(b, k > 0);
+  }
+  EXPECT_NEAR(rcp, 0.05, 1e-9);
+  EXPECT_LT(rcp12, 0.002 / (11 * dt) + 1e-9);  // at most one jitter amplitude over the window
+  EXPECT_NEAR(tcp, 0.0025, 1e-9);
+  EXPECT_NEAR(tcp12, 0.0025, 1e-9);
+  // steady sliding at 0.03 m/s reads the same through either
+  for (int k = 0; k < 20; ++k) {
+    p[0] = Eigen::Vector3d(0.0012 * k, 0, 0);
+    instant.Update(p, dt, &tcp, &rcp);
+    windowed.Update(p, dt, &tcp12, &rcp12);
+  }
+  EXPECT_NEAR(rcp, 0.03, 1e-9);
+  EXPECT_NEAR(rcp12, 0.03, 1e-9);
+  // a different number of points restarts it
+  std::vector<Eigen::Vector3d> q(3, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(windowed.Update(q, dt, &tcp12, &rcp12));
+  EXPECT_THROW(SpeedMeter(0), std::invalid_argument);
+}
+
 TEST(DeadlockDetector, SmallReconfigurationEndsAboveTheUpperTcpThreshold) {
   DeadlockParams p;
   p.warmup_steps = 0;

@@ -122,6 +122,7 @@ void Override(exploration::ExplorationParams* p, const std::string& spec) {
     }
     else if (k == "nu_tcp_min") p->deadlock.nu_tcp_min = v;
     else if (k == "filter_tau") p->deadlock.filter_tau = v;
+    else if (k == "window") p->deadlock.speed_window_steps = static_cast<int>(v);
     else if (k == "refractory") p->deadlock.refractory_steps = static_cast<int>(v);
     else if (k == "max_small") p->deadlock.max_small_steps = static_cast<int>(v);
     else if (k == "press") p->contact.press_speed = v;

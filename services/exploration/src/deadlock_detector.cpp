@@ -1,5 +1,8 @@
 #include "tactex/exploration/deadlock_detector.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace tactex::exploration {
 
 LowPass::LowPass(double tau, double dt) : a_(dt / (tau + dt)) {}
@@ -7,6 +10,33 @@ LowPass::LowPass(double tau, double dt) : a_(dt / (tau + dt)) {}
 double LowPass::Update(double x) {
   y_ += a_ * (x - y_);
   return y_;
+}
+
+SpeedMeter::SpeedMeter(int window) : window_(static_cast<std::size_t>(window)) {
+  if (window < 1) throw std::invalid_argument("SpeedMeter: window must be >= 1, got " + std::to_string(window));
+}
+
+bool SpeedMeter::Update(const std::vector<Eigen::Vector3d>& p, double dt, double* tcp_speed,
+                        double* rcp_mean_speed) {
+  const bool ready = !past_p_.empty() && past_p_.front().size() == p.size() && p.size() >= 2;
+  if (ready) {
+    past_dt_.push_back(dt);
+    double t = 0.0;
+    for (double d : past_dt_) t += d;
+    const std::vector<Eigen::Vector3d>& old = past_p_.front();
+    double rcp = 0.0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) rcp += (p[i] - old[i]).norm() / t;
+    *rcp_mean_speed = rcp / static_cast<double>(p.size() - 1);
+    *tcp_speed = (p.back() - old.back()).norm() / t;
+  } else {
+    past_p_.clear();
+    past_dt_.clear();
+  }
+  // window positions kept, window - 1 periods between them (the next adds one)
+  past_p_.push_back(p);
+  while (past_p_.size() > window_) past_p_.pop_front();
+  while (past_dt_.size() + 1 > window_) past_dt_.pop_front();
+  return ready;
 }
 
 DeadlockDetector::DeadlockDetector(const DeadlockParams& params, double dt)

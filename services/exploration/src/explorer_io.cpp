@@ -37,7 +37,8 @@ hal::JointCommand Empty(int n) {
 
 }  // namespace
 
-Explorer::Io::Io(const hal::HandDescription& h, const ExplorationParams& p) : hand(h), params(p) {
+Explorer::Io::Io(const hal::HandDescription& h, const ExplorationParams& p)
+    : hand(h), params(p), speed_meter(p.deadlock.speed_window_steps) {
   for (int f = 0; f < 5; ++f) {
     const auto it = std::find_if(h.rcps().begin(), h.rcps().end(), [&](const hal::RcpInfo& r) {
       return static_cast<int>(r.finger) == f;
@@ -83,16 +84,11 @@ void Explorer::Io::BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd&
 
 Speeds Explorer::Io::MeasureSpeeds(const std::vector<Eigen::Vector3d>& p, double dt) {
   Speeds s;
-  if (prev_p.size() == p.size() && !p.empty()) {
-    for (std::size_t i = 0; i + 1 < p.size(); ++i) s.rcp_mean += (p[i] - prev_p[i]).norm() / dt;
-    s.rcp_mean /= static_cast<double>(p.size() - 1);
-    s.tcp = (p.back() - prev_p.back()).norm() / dt;
-  } else {
+  if (!speed_meter.Update(p, dt, &s.tcp, &s.rcp_mean)) {
     // first step: assume motion so the filters start above the thresholds
     s.tcp = params.deadlock.nu_tcp_max;
     s.rcp_mean = params.deadlock.nu_rcp_min;
   }
-  prev_p = p;
   return s;
 }
 

@@ -20,7 +20,8 @@ struct Explorer::Io {
   void BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd& q,
                   const std::vector<hal::PadReading>& pads, int step, ControlInput* in,
                   std::vector<Eigen::Vector3d>* rcp_p);
-  /// Speeds from the RCP positions of this and the previous call.
+  /// Speeds from the RCP positions of this call and of speed_window_steps
+  /// calls ago (net displacement over the elapsed time).
   Speeds MeasureSpeeds(const std::vector<Eigen::Vector3d>& rcp_p, double dt);
 
   hal::CartesianCommand Cartesian(const ControlOutput& out) const;
@@ -33,7 +34,7 @@ struct Explorer::Io {
   const ExplorationParams& params;
   std::vector<int> finger_rcps;  ///< RCP index per input finger (thumb..little order)
   Eigen::VectorXd coupling_k;    ///< k_j per finger dof (hand.finger_dofs() order)
-  std::vector<Eigen::Vector3d> prev_p;  ///< last RCP positions (fingers, then TCP)
+  SpeedMeter speed_meter;  ///< over deadlock.speed_window_steps periods
   hal::KinematicsState ks;             ///< of the last reading
   Eigen::VectorXd q_from;               ///< where a large reconfiguration started
 };

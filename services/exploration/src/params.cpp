@@ -87,6 +87,8 @@ void NaiveParams::Validate() const {
 
 void DeadlockParams::Validate() const {
   Positive("deadlock.filter_tau", filter_tau);
+  Check(speed_window_steps >= 1 && speed_window_steps <= 1000, "deadlock.speed_window_steps",
+        speed_window_steps, "in [1, 1000]");
   Positive("deadlock.nu_tcp_min", nu_tcp_min);
   Positive("deadlock.nu_rcp_min", nu_rcp_min);
   Check(nu_rcp2_min > 0.0 && nu_rcp2_min < nu_rcp_min, "deadlock.nu_rcp2_min", nu_rcp2_min,

@@ -1,5 +1,10 @@
 #pragma once
 
+#include <deque>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "tactex/exploration/params.hpp"
 
 namespace tactex::exploration {
@@ -15,6 +20,25 @@ class LowPass {
  private:
   double a_;
   double y_ = 0.0;
+};
+
+/// The speeds the deadlock filters see (paper IV.E): the mean velocity
+/// vectors of the RCPs over the last `window` control periods (net
+/// displacement / elapsed time), so a fingertip jittering in place reads as
+/// still while a moving one reads its speed. window = 1: last period only.
+class SpeedMeter {
+ public:
+  explicit SpeedMeter(int window);  ///< throws std::invalid_argument unless >= 1
+  /// Positions of the finger RCPs followed by the TCP, and the time since the
+  /// last call [s]. False (outputs untouched) on the first call or when the
+  /// number of points changed: no speed yet.
+  bool Update(const std::vector<Eigen::Vector3d>& p, double dt, double* tcp_speed,
+              double* rcp_mean_speed);
+
+ private:
+  std::size_t window_;
+  std::deque<std::vector<Eigen::Vector3d>> past_p_;  ///< oldest first
+  std::deque<double> past_dt_;
 };
 
 /// Deadlock detection and reconfiguration state machine of paper IV.E over

@@ -71,16 +71,24 @@ struct ContactParams {
 /// Deadlock detection and reconfiguration (paper IV.E). Speeds [m/s].
 struct DeadlockParams {
   double filter_tau = 0.5;       ///< low-pass time constant [s]
-  // From the filtered-speed traces: on the sim a moving hand shows nu_tcp
-  // 0.015-0.03 and nu_rcp 0.035-0.1 (tips jitter in contact); the kinematic
-  // stub approaches at nu_tcp ~0.007 / nu_rcp ~0.015 and stalls below 0.005.
-  // Higher thresholds (0.012 / 0.035) fired constantly on the stub's approach.
+  /// The speeds fed to the filters are the mean velocity vectors over this
+  /// many control periods (net displacement / time), so a fingertip jittering
+  /// in contact reads as still; 1 = the instantaneous speed of the last
+  /// period. With 1 the sim's jitter (filtered RCP speed 0.02-0.1 m/s while
+  /// the hand makes no progress) kept every deadlock from being detected
+  /// (0 reconfigurations in all nine scenes); 12 (0.48 s) fires 1-23 per run,
+  /// the paper's range, at the same coverage (docs/RESULTS.md).
+  int speed_window_steps = 12;
+  // From the windowed traces: on the sim a hand making progress shows nu_tcp
+  // 0.01-0.025 and nu_rcp 0.01-0.025; the kinematic stub stalls below 0.005.
   double nu_tcp_min = 0.006;     ///< deadlock when nu_tcp below ...
-  double nu_rcp_min = 0.020;     ///< ... and nu_rcp below
-  double nu_rcp2_min = 0.006;    ///< large reconfiguration when nu_rcp below
+  double nu_rcp_min = 0.012;     ///< ... and nu_rcp below
+  double nu_rcp2_min = 0.004;    ///< large reconfiguration when nu_rcp below
   double nu_tcp_max = 0.012;     ///< small reconfiguration ends above
   int warmup_steps = 40;         ///< no detection during the first steps
-  int refractory_steps = 40;     ///< no detection this long after a reconfiguration
+  /// no detection this long after a reconfiguration (40 let the windowed
+  /// detector fire 16-18 times on the reference sphere, above the paper's 12)
+  int refractory_steps = 120;
   int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
   int large_steps = 50;          ///< duration of the move back to the start [steps]
   void Validate() const;
