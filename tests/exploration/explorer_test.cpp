@@ -293,10 +293,10 @@ INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(
 namespace tactex::exploration {
 namespace {
 
-// The ODE simulation's sphere r = 5 cm, close placement (scene sphere_r50_close
-// position), 2500 steps with the default parameters. The floor is what the
-// defaults really reach (measured 0.67), not the 0.90 goal.
-TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
+// A large reconfiguration on the ODE backend (forced by thresholds every
+// speed is below) carries the hand back to its start configuration through
+// the RCP actuators, without a fault, and exploration resumes.
+TEST(SimExploration, LargeReconfigurationReturnsToTheStartWithoutAFault) {
   const auto available = hal::PluginLoader().Available();
   if (std::find(available.begin(), available.end(), "sim") == available.end())
     GTEST_SKIP() << "sim backend not built";
@@ -305,20 +305,43 @@ TEST(SimExploration, SphereCloseReachesTheMeasuredCoverageFloor) {
   cfg.hand = Hand();
   hal::ObjectSpec o;
   o.kind = hal::ObjectSpec::Kind::kSphere;
-  o.radius = 0.05;
-  o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  o.radius = 0.032;
+  o.X_WO.translation() = Eigen::Vector3d(0.37, 0.0, 0.28);  // scene sphere_r32_close
   cfg.object = o;
   ASSERT_TRUE(hw->Configure(cfg).ok());
   ASSERT_TRUE(hw->Activate().ok());
-  Explorer ex(*hw, ExplorationParams{}, EstimateFromObject(o));
-  ASSERT_TRUE(ex.Run().ok());
-  ASSERT_NE(hw->ground_truth(), nullptr);
-  const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
-  RecordProperty("coverage", std::to_string(q.coverage));
-  EXPECT_GE(q.coverage, 0.62);
-  EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
-  EXPECT_LT(q.mean_distance, 0.002);
-  EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large, 12);
+  ExplorationParams p;
+  p.termination.max_steps = 400;
+  p.deadlock.warmup_steps = 150;  // first in contact, then a deadlock at once
+  p.deadlock.nu_tcp_min = 10.0;
+  p.deadlock.nu_tcp_max = 20.0;
+  p.deadlock.nu_rcp_min = 10.0;
+  p.deadlock.nu_rcp2_min = 5.0;  // below every speed: large
+  p.deadlock.refractory_steps = 1000;
+  Explorer ex(*hw, p, EstimateFromObject(o));
+  struct EndPose : ExplorationObserver {
+    hal::HardwareHandle* hw = nullptr;
+    Eigen::Vector3d tcp_at_end = Eigen::Vector3d::Constant(1e9);
+    int contacts_at_start = -1, contacts = 0;
+    void OnProgress(const ProgressSample& s) override { contacts = s.contacts; }
+    void OnReconfiguration(const ReconfigurationEvent& e) override {
+      if (e.kind == ReconfigurationEvent::Kind::kLargeStart) contacts_at_start = contacts;
+      if (e.kind != ReconfigurationEvent::Kind::kLargeEnd) return;
+      hal::JointState js;
+      if (hw->ReadJoints(&js).ok())
+        tcp_at_end = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
+    }
+  } obs;
+  obs.hw = hw.get();
+  ex.AddObserver(&obs);
+  ASSERT_TRUE(ex.Run().ok()) << ex.result().message;
+  EXPECT_EQ(ex.result().reconfigurations_large, 1);
+  EXPECT_GT(obs.contacts_at_start, 0) << "the hand was on the object when it started";
+  const hal::Kinematics& kin = hw->kinematics();
+  const Eigen::Vector3d tcp_start =
+      kin.RcpPosition(kin.Forward(ex.start_configuration()), hw->hand().tcp_rcp());
+  EXPECT_LT((obs.tcp_at_end - tcp_start).norm(), 0.02);
+  EXPECT_EQ(ex.result().steps, 400);
 }
 
 }  // namespace

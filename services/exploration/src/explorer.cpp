@@ -10,6 +10,10 @@ namespace tactex::exploration {
 
 using hal::Status;
 
+namespace {
+constexpr double kLargeGain = 2.0;  ///< [1/s] RCP velocity per metre from its start position
+}  // namespace
+
 Explorer::Explorer(hal::HardwareHandle& hw, ExplorationParams params, ObjectEstimate estimate)
     : hw_(hw),
       params_((params.Validate(), params)),
@@ -108,7 +112,7 @@ StepOutcome Explorer::Step() {
       large = detector_.mode() == DeadlockDetector::Mode::kLarge;
     }
     finger_states_ = out.finger_states;
-    s = large ? WriteLargeReconfiguration() : WriteExploration(out);
+    s = large ? WriteLargeReconfiguration(rcp_p) : WriteExploration(out);
     if (s.ok()) s = hw_.Advance();
     ++step_;
     Publish(out, detector_.nu_tcp(), detector_.nu_rcp());
@@ -152,9 +156,28 @@ Status Explorer::WriteExploration(const ControlOutput& out) {
   return hw_.WriteJoints(io_->JointVelocityCommand(hw_.kinematics(), q_now_, out));
 }
 
-Status Explorer::WriteLargeReconfiguration() {
+Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& rcp_p) {
   // IV.E: back to the initial configuration by trajectory control
   const int k = detector_.steps_in_mode();
+  if (hw_.has_native_cartesian()) {
+    // through the same force-limited RCP and palm actuators as the exploration:
+    // each RCP toward where the start configuration puts it. Switching a hand
+    // pressed onto the object to joint position control instead snapped the
+    // sim's light finger bodies past 5 m/s.
+    const hal::Kinematics& kin = hw_.kinematics();
+    const hal::KinematicsState ks = kin.Forward(q_start_);
+    const VelocityParams& vp = params_.velocity;
+    ControlOutput out;
+    for (std::size_t i = 0; i < io_->finger_rcps.size(); ++i)
+      out.v_rcp_W.push_back(VelocityFromGradient(
+          -kLargeGain * (kin.RcpPosition(ks, io_->finger_rcps[i]) - rcp_p[i]), 1.0, vp.v_max_rcp));
+    out.v_tcp_W = VelocityFromGradient(
+        -kLargeGain * (kin.RcpPosition(ks, hw_.hand().tcp_rcp()) - rcp_p.back()), 1.0, vp.v_max_tcp);
+    out.has_palm_target = params_.palm.enabled;
+    out.palm_target_W = kin.PalmNormal(ks);
+    if (Status s = hw_.WriteCartesian(io_->Cartesian(out)); !s.ok()) return s;
+    return hw_.WriteJoints(io_->CouplingCommand(q_now_));
+  }
   const double a = std::min(1.0, k / (0.8 * params_.deadlock.large_steps));
   return WriteJointTarget(io_->q_from + a * (q_start_ - io_->q_from));
 }

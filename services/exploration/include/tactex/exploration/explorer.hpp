@@ -58,7 +58,7 @@ class Explorer {
   struct Io;
   hal::Status ReadAndBuildInput(ControlInput* in, std::vector<Eigen::Vector3d>* rcp_p);
   hal::Status WriteExploration(const ControlOutput& out);
-  hal::Status WriteLargeReconfiguration();
+  hal::Status WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& rcp_p);
   hal::Status WriteJointTarget(const Eigen::VectorXd& q);
   void HandleTransition(DeadlockDetector::Transition t);
   void Publish(const ControlOutput& out, double nu_tcp, double nu_rcp);
