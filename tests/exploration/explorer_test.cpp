@@ -218,8 +218,8 @@ namespace {
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
 // 2500 steps with the default parameters, five start poses. Each floor is set
-// a little below the mean the defaults really reach (docs/RESULTS.md: 0.793 and
-// 0.699), not at the goals (0.90 and 0.80).
+// a little below the mean the defaults really reach (docs/RESULTS.md: 0.772 and
+// 0.725), not at the goals (0.90 and 0.80).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
