@@ -145,6 +145,7 @@ void Override(exploration::ExplorationParams* p, const std::string& spec) {
     else if (k == "d_min") p->field.d_min = v;
     else if (k == "palm") p->palm.enabled = v != 0.0;
     else if (k == "coupling") p->coupling.enabled = v != 0.0;
+    else if (k == "analytic") p->velocity.analytic_gradient = v != 0.0;
     else std::fprintf(stderr, "unknown param %s\n", k.c_str());
     pos = end + 1;
   }
