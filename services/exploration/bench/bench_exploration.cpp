@@ -31,7 +31,8 @@ ControlCore MakeCore(const ExplorationParams& params, int contacts) {
 }
 
 // contact of finger f at a step: sliding along its own great circle at
-// 2.4 mm per step (v_max_rcp T), or anywhere (worst case: no normal reuse)
+// 2.4 mm per step (fast: the sim's median is 0.5 mm), or anywhere (worst
+// case: no normal reuse)
 Eigen::Vector3d FingerContact(std::mt19937& rng, int f, int step, bool jump) {
   if (jump) return OnSphere(rng);
   const double a = step * 0.0024 / kRadius + f;
