@@ -146,6 +146,10 @@ void Override(exploration::ExplorationParams* p, const std::string& spec) {
     else if (k == "palm") p->palm.enabled = v != 0.0;
     else if (k == "coupling") p->coupling.enabled = v != 0.0;
     else if (k == "analytic") p->velocity.analytic_gradient = v != 0.0;
+    else if (k == "softening") p->field.softening = v;
+    else if (k == "normal_radius") p->contact.normal_radius = v;
+    else if (k == "d_m") p->palm.d_m = v;
+    else if (k == "cluster_cell") p->field.cluster_cell = v;
     else std::fprintf(stderr, "unknown param %s\n", k.c_str());
     pos = end + 1;
   }
