@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tactex/dds/param_overrides.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/params.hpp"
 #include "tactex/scenes/scene.hpp"
@@ -58,7 +58,7 @@ nlohmann::json ObjectJson(const hal::ObjectSpec& o) {
 // the deadlock thresholds in force (defaults + this goal's overrides), for plots
 nlohmann::json ThresholdsJson(const RunInfo& info) {
   exploration::ExplorationParams p;
-  dds::ApplyParamOverrides(info.params, &p);
+  exploration::ApplyParamOverrides(info.params, &p);
   return {{"nu_tcp_min", p.deadlock.nu_tcp_min}, {"nu_rcp_min", p.deadlock.nu_rcp_min},
           {"nu_rcp2_min", p.deadlock.nu_rcp2_min}, {"nu_tcp_max", p.deadlock.nu_tcp_max}};
 }

@@ -2,7 +2,6 @@
 # Fast DDS headers stay in the src/*.cpp files; the public headers are pure C++.
 add_library(tactex_dds SHARED
   src/protocol.cpp
-  src/param_overrides.cpp
   src/service_config.cpp
   src/dds_participant.cpp
   src/idl_conversion.cpp

@@ -3,6 +3,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io surface kdtree search)
 add_library(tactex_exploration SHARED
   src/types.cpp
   src/params.cpp
+  src/param_overrides.cpp
   src/field.cpp
   src/source_model.cpp
   src/normal_estimator.cpp

@@ -13,7 +13,7 @@
 #include "dds_participant.hpp"
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
-#include "tactex/dds/param_overrides.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/dds/service_config.hpp"
 #include "warm_heap_reserve.hpp"
 
@@ -52,11 +52,11 @@ TEST(Conversion, GoalIdText) {
 
 TEST(Conversion, ParamOverridesNameTheField) {
   exploration::ExplorationParams p;
-  ApplyParamOverrides({{"velocity.window_n", 5}, {"palm.enabled", 0}}, &p);
+  exploration::ApplyParamOverrides({{"velocity.window_n", 5}, {"palm.enabled", 0}}, &p);
   EXPECT_EQ(p.velocity.window_n, 5);
   EXPECT_FALSE(p.palm.enabled);
-  EXPECT_THROW(ApplyParamOverrides({{"velocity.window_n", 2.5}}, &p), std::invalid_argument);
-  EXPECT_THROW(ApplyParamOverrides({{"nope", 1}}, &p), std::invalid_argument);
+  EXPECT_THROW(exploration::ApplyParamOverrides({{"velocity.window_n", 2.5}}, &p), std::invalid_argument);
+  EXPECT_THROW(exploration::ApplyParamOverrides({{"nope", 1}}, &p), std::invalid_argument);
 }
 
 class Validation : public ::testing::Test {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "idl_conversion.hpp"
-#include "tactex/dds/param_overrides.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 
 namespace tactex::dds::detail {
@@ -97,7 +97,7 @@ std::optional<Rejection> CheckParams(const msg::GoalRequest& m, const GoalLimits
   try {
     for (const auto& p : m.params())
       if (!PrintableId(p.name().to_string(), false)) return Invalid("params", "parameter names must be printable");
-    ApplyParamOverrides(out->spec.params, &out->params);
+    exploration::ApplyParamOverrides(out->spec.params, &out->params);
     if (m.max_steps() < 0 || m.max_steps() > cfg.max_steps)
       return Invalid("max_steps", "must be in [0, " + std::to_string(cfg.max_steps) + "] (0: default)");
     if (m.max_steps() > 0) out->params.termination.max_steps = m.max_steps();

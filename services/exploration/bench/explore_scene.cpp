@@ -1,6 +1,6 @@
 // Runs one exploration of a scene on a backend and prints its quality:
 //   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
-//   TACTEX_PARAMS="key=value,...": exploration parameter overrides
+//   TACTEX_PARAMS="name=value,...": exploration parameter overrides by dotted name
 //   TACTEX_SIM_OPTIONS="<yaml>": backend options (BackendConfig::options_yaml)
 // (a tuning and evaluation tool; the DDS apps are the product).
 #include <algorithm>
@@ -8,12 +8,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/explorer.hpp"
 #include "tactex/exploration/object_estimate.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/scenes/scene.hpp"
 
 using namespace tactex;
@@ -107,52 +111,24 @@ struct Trace : exploration::ExplorationObserver {
     if (every > 0) std::printf("  event %s at %d\n", exploration::EventKindName(e.kind), e.step);
   }
 };
-// TACTEX_PARAMS="key=value,...": overrides for tuning runs
+// TACTEX_PARAMS="name=value,...": overrides by dotted name, as a DDS goal's
+// ("field.grid_spacing=0.02,init.standoff=0.056"; strategy=naive|field)
 void Override(exploration::ExplorationParams* p, const std::string& spec) {
+  std::vector<std::pair<std::string, double>> overrides;
   std::size_t pos = 0;
   while (pos < spec.size()) {
     const std::size_t end = std::min(spec.find(',', pos), spec.size());
     const std::string kv = spec.substr(pos, end - pos);
     const std::size_t eq = kv.find('=');
-    const std::string k = kv.substr(0, eq);
-    const double v = std::atof(kv.substr(eq + 1).c_str());
-    if (k == "strategy") {
-      if (!exploration::ParseStrategy(kv.substr(eq + 1), &p->strategy))
-        std::fprintf(stderr, "unknown strategy %s\n", kv.substr(eq + 1).c_str());
-    }
-    else if (k == "nu_tcp_min") p->deadlock.nu_tcp_min = v;
-    else if (k == "filter_tau") p->deadlock.filter_tau = v;
-    else if (k == "window") p->deadlock.speed_window_steps = static_cast<int>(v);
-    else if (k == "refractory") p->deadlock.refractory_steps = static_cast<int>(v);
-    else if (k == "max_small") p->deadlock.max_small_steps = static_cast<int>(v);
-    else if (k == "press") p->contact.press_speed = v;
-    else if (k == "exhausted") p->termination.stop_when_exhausted = v != 0.0;
-    else if (k == "naive_seed") p->naive.seed = static_cast<unsigned>(v);
-    else if (k == "tcp_max_force") p->velocity.tcp_max_force = v;
-    else if (k == "palm_gain") p->palm.gain = v;
-    else if (k == "grid") p->field.grid_spacing = v;
-    else if (k == "nu_rcp_min") p->deadlock.nu_rcp_min = v;
-    else if (k == "nu_rcp2_min") p->deadlock.nu_rcp2_min = v;
-    else if (k == "nu_tcp_max") p->deadlock.nu_tcp_max = v;
-    else if (k == "standoff") p->init.standoff = v;
-    else if (k == "k_cs") p->velocity.k_cs = v;
-    else if (k == "k_cs_perp") p->velocity.k_cs_perp = v;
-    else if (k == "k_v") p->velocity.k_v = v;
-    else if (k == "v_max_tcp") p->velocity.v_max_tcp = v;
-    else if (k == "v_max_rcp") p->velocity.v_max_rcp = v;
-    else if (k == "k_P") p->field.k_P = v;
-    else if (k == "rcp_max_force") p->velocity.rcp_max_force = v;
-    else if (k == "d_min") p->field.d_min = v;
-    else if (k == "palm") p->palm.enabled = v != 0.0;
-    else if (k == "coupling") p->coupling.enabled = v != 0.0;
-    else if (k == "analytic") p->velocity.analytic_gradient = v != 0.0;
-    else if (k == "softening") p->field.softening = v;
-    else if (k == "normal_radius") p->contact.normal_radius = v;
-    else if (k == "d_m") p->palm.d_m = v;
-    else if (k == "cluster_cell") p->field.cluster_cell = v;
-    else std::fprintf(stderr, "unknown param %s\n", k.c_str());
+    const std::string k = kv.substr(0, eq), value = eq == std::string::npos ? "" : kv.substr(eq + 1);
+    exploration::Strategy s;
+    if (k == "strategy" && exploration::ParseStrategy(value, &s))
+      overrides.emplace_back(k, s == exploration::Strategy::kNaive ? 1.0 : 0.0);
+    else
+      overrides.emplace_back(k, std::atof(value.c_str()));
     pos = end + 1;
   }
+  exploration::ApplyParamOverrides(overrides, p);
   p->Validate();
 }
 }  // namespace
@@ -165,7 +141,14 @@ int main(int argc, char** argv) {
   const scenes::Scene scene = scenes::LoadScene(argv[1]);
   exploration::ExplorationParams params;
   if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
-  if (const char* o = std::getenv("TACTEX_PARAMS")) Override(&params, o);
+  if (const char* o = std::getenv("TACTEX_PARAMS")) {
+    try {
+      Override(&params, o);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "TACTEX_PARAMS: %s\n", e.what());
+      return 2;
+    }
+  }
   const std::string backend = argc > 3 ? argv[3] : "sim";
   hal::HardwareHandle hw(hal::PluginLoader().Load(backend));
   hal::BackendConfig cfg;

@@ -1,13 +1,12 @@
-#include "tactex/dds/param_overrides.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 
 #include <cmath>
 #include <functional>
 #include <stdexcept>
 
-namespace tactex::dds {
+namespace tactex::exploration {
 namespace {
 
-using exploration::ExplorationParams;
 enum class Kind { kReal, kInt, kBool, kStrategy };
 
 struct Entry {
@@ -42,7 +41,7 @@ const std::vector<Entry>& Table() {
       TX_REAL(termination.coverage_target), TX_BOOL(termination.stop_when_exhausted),
       // 0 = the paper's potential field, 1 = the naive baseline
       Entry{"strategy", Kind::kStrategy,
-            [](ExplorationParams& p, double v) { p.strategy = static_cast<exploration::Strategy>(static_cast<int>(v)); }},
+            [](ExplorationParams& p, double v) { p.strategy = static_cast<Strategy>(static_cast<int>(v)); }},
   };
   return kTable;
 }
@@ -66,10 +65,4 @@ void ApplyParamOverrides(const std::vector<std::pair<std::string, double>>& over
   }
 }
 
-std::vector<std::string> OverridableParamNames() {
-  std::vector<std::string> names;
-  for (const Entry& e : Table()) names.push_back(e.name);
-  return names;
-}
-
-}  // namespace tactex::dds
+}  // namespace tactex::exploration

@@ -6,15 +6,13 @@
 
 #include "tactex/exploration/params.hpp"
 
-namespace tactex::dds {
+namespace tactex::exploration {
 
 /// Applies client overrides of ExplorationParams by dotted name
 /// ("field.d_min", "termination.max_steps", booleans as 0/1). Throws
 /// std::invalid_argument naming an unknown parameter, a non-finite value or a
 /// non-integral value for an integer. Ranges are checked by Validate().
 void ApplyParamOverrides(const std::vector<std::pair<std::string, double>>& overrides,
-                         exploration::ExplorationParams* params);
-/// The names ApplyParamOverrides accepts.
-std::vector<std::string> OverridableParamNames();
+                         ExplorationParams* params);
 
-}  // namespace tactex::dds
+}  // namespace tactex::exploration
