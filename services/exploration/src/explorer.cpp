@@ -55,6 +55,13 @@ Status Explorer::Initialise() {
   d.normalize();
   const double reach = 0.5 * estimate_.extents.maxCoeff() + params_.init.standoff;
   q_start_ = kin.SolvePose(js.position, c + reach * d, -d, params_.init.ik_iterations);
+  // where the start configuration puts the RCPs (fingers, then TCP) and the
+  // palm normal: the targets of a large reconfiguration
+  const hal::KinematicsState ks_start = kin.Forward(q_start_);
+  start_rcp_W_.clear();
+  for (int r : io_->finger_rcps) start_rcp_W_.push_back(kin.RcpPosition(ks_start, r));
+  start_rcp_W_.push_back(kin.RcpPosition(ks_start, hw_.hand().tcp_rcp()));
+  start_palm_n_W_ = kin.PalmNormal(ks_start);
   const int total = params_.init.move_steps + params_.init.settle_steps;
   for (int k = 1; k <= total; ++k) {
     if (cancel_.load()) break;
@@ -164,17 +171,15 @@ Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& r
     // each RCP toward where the start configuration puts it. Switching a hand
     // pressed onto the object to joint position control instead snapped the
     // sim's light finger bodies past 5 m/s.
-    const hal::Kinematics& kin = hw_.kinematics();
-    const hal::KinematicsState ks = kin.Forward(q_start_);
     const VelocityParams& vp = params_.velocity;
     ControlOutput out;
-    for (std::size_t i = 0; i < io_->finger_rcps.size(); ++i)
-      out.v_rcp_W.push_back(VelocityFromGradient(
-          -kLargeGain * (kin.RcpPosition(ks, io_->finger_rcps[i]) - rcp_p[i]), 1.0, vp.v_max_rcp));
-    out.v_tcp_W = VelocityFromGradient(
-        -kLargeGain * (kin.RcpPosition(ks, hw_.hand().tcp_rcp()) - rcp_p.back()), 1.0, vp.v_max_tcp);
+    for (std::size_t i = 0; i + 1 < start_rcp_W_.size(); ++i)
+      out.v_rcp_W.push_back(
+          VelocityFromGradient(-kLargeGain * (start_rcp_W_[i] - rcp_p[i]), 1.0, vp.v_max_rcp));
+    out.v_tcp_W =
+        VelocityFromGradient(-kLargeGain * (start_rcp_W_.back() - rcp_p.back()), 1.0, vp.v_max_tcp);
     out.has_palm_target = params_.palm.enabled;
-    out.palm_target_W = kin.PalmNormal(ks);
+    out.palm_target_W = start_palm_n_W_;
     if (Status s = hw_.WriteCartesian(io_->Cartesian(out)); !s.ok()) return s;
     return hw_.WriteJoints(io_->CouplingCommand(q_now_));
   }
