@@ -12,30 +12,36 @@ double LowPass::Update(double x) {
   return y_;
 }
 
-SpeedMeter::SpeedMeter(int window) : window_(static_cast<std::size_t>(window)) {
+SpeedMeter::SpeedMeter(int window) {
   if (window < 1) throw std::invalid_argument("SpeedMeter: window must be >= 1, got " + std::to_string(window));
+  p_.resize(static_cast<std::size_t>(window));
+  dt_.resize(static_cast<std::size_t>(window));
 }
 
 bool SpeedMeter::Update(const std::vector<Eigen::Vector3d>& p, double dt, double* tcp_speed,
                         double* rcp_mean_speed) {
-  const bool ready = !past_p_.empty() && past_p_.front().size() == p.size() && p.size() >= 2;
+  const std::size_t w = p_.size();
+  const bool ready = count_ > 0 && p_[oldest_].size() == p.size() && p.size() >= 2;
   if (ready) {
-    past_dt_.push_back(dt);
+    // the mean velocity since the oldest kept positions: net displacement / time
+    dt_[(oldest_ + count_ - 1) % w] = dt;
     double t = 0.0;
-    for (double d : past_dt_) t += d;
-    const std::vector<Eigen::Vector3d>& old = past_p_.front();
+    for (std::size_t k = 0; k < count_; ++k) t += dt_[(oldest_ + k) % w];
+    const std::vector<Eigen::Vector3d>& old = p_[oldest_];
     double rcp = 0.0;
     for (std::size_t i = 0; i + 1 < p.size(); ++i) rcp += (p[i] - old[i]).norm() / t;
     *rcp_mean_speed = rcp / static_cast<double>(p.size() - 1);
     *tcp_speed = (p.back() - old.back()).norm() / t;
   } else {
-    past_p_.clear();
-    past_dt_.clear();
+    oldest_ = count_ = 0;
   }
-  // window positions kept, window - 1 periods between them (the next adds one)
-  past_p_.push_back(p);
-  while (past_p_.size() > window_) past_p_.pop_front();
-  while (past_dt_.size() + 1 > window_) past_dt_.pop_front();
+  if (count_ == w) {  // full: the newest replaces the oldest
+    p_[oldest_] = p;
+    oldest_ = (oldest_ + 1) % w;
+  } else {
+    p_[(oldest_ + count_) % w] = p;
+    ++count_;
+  }
   return ready;
 }
 

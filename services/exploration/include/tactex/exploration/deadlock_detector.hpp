@@ -1,6 +1,5 @@
 #pragma once
 
-#include <deque>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,9 +35,12 @@ class SpeedMeter {
               double* rcp_mean_speed);
 
  private:
-  std::size_t window_;
-  std::deque<std::vector<Eigen::Vector3d>> past_p_;  ///< oldest first
-  std::deque<double> past_dt_;
+  // rings of the last `window` positions and of the periods after each of
+  // them (slot i: the positions of one call, the period that followed it);
+  // no allocation once filled
+  std::vector<std::vector<Eigen::Vector3d>> p_;
+  std::vector<double> dt_;
+  std::size_t oldest_ = 0, count_ = 0;
 };
 
 /// Deadlock detection and reconfiguration state machine of paper IV.E over
