@@ -46,6 +46,36 @@ TEST(Field, WindowGradientMatchesAnalyticAwayFromSources) {
   EXPECT_LT((ga - gw).norm(), 0.01 * ga.norm());
 }
 
+// WindowGradient sums eq. (1) at all window points at once (SIMD across the
+// points); each point's sum must stay the serial sum Potential computes, bit
+// for bit, or every exploration run would change with the CPU's vector width.
+TEST(Field, WindowGradientIsTheSlopeOfPotentialBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.08, 0.08);
+  PointSet a, r;
+  for (int i = 0; i < 217; ++i) a.Push(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  for (int i = 0; i < 93; ++i) r.Push(Eigen::Vector3d(u(rng), u(rng), u(rng)), 1 + i % 4);
+  const std::vector<SourceGroup> g{{&a, -1.0 / 217}, {&r, 0.5 / 300}};
+  for (int n : {3, 5, 7}) {
+    const double h = 0.004;
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    Eigen::Vector3d num = Eigen::Vector3d::Zero();
+    double den = 0.0;
+    for (int i = -n / 2; i <= n / 2; ++i) {
+      den += static_cast<double>(i * i) * h * h;
+      for (int j = -n / 2; j <= n / 2; ++j)
+        for (int k = -n / 2; k <= n / 2; ++k) {
+          if (i == 0 && j == 0 && k == 0) continue;
+          const Eigen::Vector3d o(i * h, j * h, k * h);
+          num += Potential(p + o, g, 0.006) * o;
+        }
+    }
+    const Eigen::Vector3d expected = num / (den * n * n);
+    const Eigen::Vector3d got = WindowGradient(p, g, 0.006, n, h);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(got[c], expected[c]) << "n " << n << " axis " << c;
+  }
+}
+
 TEST(Field, SpeedIsLimited) {
   const Eigen::Vector3d v = VelocityFromGradient(Eigen::Vector3d(100, 0, 0), 1.0, 0.05);
   EXPECT_NEAR(v.norm(), 0.05, 1e-12);
