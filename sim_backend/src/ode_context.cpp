@@ -25,11 +25,11 @@ extern "C" void OnOdeMessage(int num, const char* msg, va_list ap) {
 }
 
 extern "C" void OnOdeFatal(int num, const char* msg, va_list ap) {
-  // ODE aborts after this returns: leave a readable trace first
-  std::string text = Format("ODE assertion", num, msg, ap);
-  std::fprintf(stderr, "tactex sim backend: %s (ODE will terminate the process)\n", text.c_str());
-  std::fflush(stderr);
-  if (t_messages.size() < 64) t_messages.push_back(std::move(text));
+  // ODE would exit()/abort() if this returned. ODE is C++ built with unwind
+  // tables, so the exception travels out through its frames to the caller's
+  // catch (SimWorld::Advance, the backend's Configure); that world is then
+  // faulted for good and only destroyed.
+  throw OdeFatalError(Format("ODE assertion", num, msg, ap));
 }
 
 }  // namespace

@@ -1,24 +1,34 @@
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace tactex::sim {
+
+/// What ODE's dError / dDebug (its assertions) become: thrown from the
+/// handler, out of the ODE call that failed.
+class OdeFatalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Reference-counted guard around ODE's process-wide initialisation
 /// (dInitODE2 / dCloseODE) and its error, debug and message handlers.
 /// Every SimWorld holds one, so several worlds live in one process and ODE is
 /// closed when the last one goes.
 ///
-/// Error handling: ODE's handlers are C callbacks that must not throw (and we
-/// do not longjmp). They record the message in a thread_local log that the
-/// stepping code drains after each physics step (OdeContext::TakeMessages).
-/// dMessage (non-fatal solver warnings) returns to ODE and is reported after
-/// the step. dError / dDebug are ODE's assertions: ODE itself calls
-/// exit()/abort() after the handler returns, so the handler can only print
-/// the recorded message to stderr first. We never trigger them at run time:
-/// every command is validated (finite, in range) before it reaches ODE, and
-/// every body's state is checked before and after each substep, so a
+/// Error handling: dMessage (non-fatal solver warnings) is recorded in a
+/// thread_local log that the stepping code drains after each physics step
+/// (OdeContext::TakeMessages) and returns to ODE. dError / dDebug are ODE's
+/// assertions, after which ODE itself would exit() or abort(): their handler
+/// throws OdeFatalError instead, which unwinds out of the failing ODE call
+/// (ODE is C++ with unwind tables). SimWorld::Advance turns it into a
+/// Status::Fault naming the assertion and refuses further steps; the world is
+/// then only destroyed (a new Configure builds a new one), since ODE's state
+/// after an interrupted call is not trusted. They are not expected at run
+/// time: every command is validated (finite, in range) before it reaches ODE,
+/// and every body's state is checked before and after each substep, so a
 /// diverging body is reported as Status::Fault before ODE sees a NaN.
 class OdeContext {
  public:

@@ -4,6 +4,16 @@
 
 namespace tactex::sim {
 
+template <class F>
+hal::Status SimBackend::Guarded(F&& f) {
+  try {
+    return f();
+  } catch (const OdeFatalError& e) {
+    world_->MarkFaulted(e.what());
+    return hal::Status::Fault(std::string("sim backend: ") + e.what());
+  }
+}
+
 hal::Status SimBackend::OnConfigure(const hal::BackendConfig& config) {
   try {
     if (!config.hand) return hal::Status::InvalidArgument("BackendConfig.hand is required");
@@ -33,21 +43,25 @@ hal::Status SimBackend::OnActivate() {
 
 hal::Status SimBackend::OnDeactivate() {
   if (!world_) return hal::Status::WrongState("sim backend: deactivate before configure");
-  // release every actuator: the hand rests on its joint friction
-  world_->actuators().SetCartesianCommand(*hand_, hal::CartesianCommand{});
-  hal::JointCommand none;
-  none.mode.assign(hand_->num_dofs(), hal::JointCommand::Mode::kNone);
-  none.target = Eigen::VectorXd::Zero(hand_->num_dofs());
-  world_->actuators().SetJointCommand(*hand_, none);
-  return hal::Status::Ok();
+  return Guarded([&] {
+    // release every actuator: the hand rests on its joint friction
+    world_->actuators().SetCartesianCommand(*hand_, hal::CartesianCommand{});
+    hal::JointCommand none;
+    none.mode.assign(hand_->num_dofs(), hal::JointCommand::Mode::kNone);
+    none.target = Eigen::VectorXd::Zero(hand_->num_dofs());
+    world_->actuators().SetJointCommand(*hand_, none);
+    return hal::Status::Ok();
+  });
 }
 
 hal::Status SimBackend::Advance() {
   if (!world_) return hal::Status::WrongState("sim backend: Advance before configure");
   hal::Status s = world_->Advance();
   if (!s.ok()) return s;
-  readings_ = sensor_->Apply(*world_, Now());
-  return s;
+  return Guarded([&] {
+    readings_ = sensor_->Apply(*world_, Now());
+    return hal::Status::Ok();
+  });
 }
 
 double SimBackend::Now() const { return world_ ? world_->time() - t_activated_ : 0.0; }
@@ -55,15 +69,17 @@ double SimBackend::Now() const { return world_ ? world_->time() - t_activated_ :
 hal::Status SimBackend::ReadJoints(hal::JointState* out) {
   if (!world_) return hal::Status::WrongState("sim backend: ReadJoints before configure");
   if (!out) return hal::Status::InvalidArgument("ReadJoints: out is null");
-  world_->ReadJoints(&out->position, &out->velocity, &out->effort);
-  out->stamp_s = Now();
-  return hal::Status::Ok();
+  return Guarded([&] {
+    world_->ReadJoints(&out->position, &out->velocity, &out->effort);
+    out->stamp_s = Now();
+    return hal::Status::Ok();
+  });
 }
 
 hal::Status SimBackend::WriteJoints(const hal::JointCommand& cmd) {
   if (!world_) return hal::Status::WrongState("sim backend: WriteJoints before configure");
   if (world_->faulted()) return hal::Status::Fault("sim backend: faulted, re-configure to reset");
-  return world_->actuators().SetJointCommand(*hand_, cmd);
+  return Guarded([&] { return world_->actuators().SetJointCommand(*hand_, cmd); });
 }
 
 hal::Status SimBackend::ReadPads(std::vector<hal::PadReading>* out) {
@@ -76,7 +92,7 @@ hal::Status SimBackend::ReadPads(std::vector<hal::PadReading>* out) {
 hal::Status SimBackend::WriteCartesian(const hal::CartesianCommand& cmd) {
   if (!world_) return hal::Status::WrongState("sim backend: WriteCartesian before configure");
   if (world_->faulted()) return hal::Status::Fault("sim backend: faulted, re-configure to reset");
-  return world_->actuators().SetCartesianCommand(*hand_, cmd);
+  return Guarded([&] { return world_->actuators().SetCartesianCommand(*hand_, cmd); });
 }
 
 }  // namespace tactex::sim

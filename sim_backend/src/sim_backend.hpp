@@ -42,6 +42,10 @@ class SimBackend final : public hal::Backend,
   SimWorld* world() { return world_.get(); }
 
  private:
+  /// Runs f; an ODE assertion inside it faults the world instead of escaping.
+  template <class F>
+  hal::Status Guarded(F&& f);
+
   std::shared_ptr<const hal::HandDescription> hand_;
   std::shared_ptr<const ObjectModel> object_;
   std::unique_ptr<SimWorld> world_;

@@ -89,7 +89,16 @@ hal::Status SimWorld::Advance() {
   fault_ = CheckBodies();
   if (faulted()) return hal::Status::Fault(fault_);
   for (int k = 0; k < params_.substeps; ++k) {
-    hal::Status s = Substep(k);
+    hal::Status s;
+    try {
+      s = Substep(k);
+    } catch (const OdeFatalError& e) {
+      // ODE's state after the interrupted call is not trusted: fault for good
+      std::ostringstream m;
+      m << e.what() << " at t = " << time_ + dt_ * (k + 1) << " s";
+      fault_ = m.str();
+      return hal::Status::Fault(fault_);
+    }
     if (!s.ok()) return s;
   }
   time_ += dt_ * params_.substeps;

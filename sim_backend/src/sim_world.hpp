@@ -94,8 +94,13 @@ class SimWorld {
   Actuators& actuators() { return actuators_; }
   const hal::HandDescription& hand() const { return *hand_; }
 
+  /// Marks the world faulted for good (an ODE assertion outside Advance).
+  void MarkFaulted(const std::string& why) { fault_ = why; }
+
   /// Test hook: overwrite the linear velocity of a link's body.
   void SetLinkVelocityForTest(int link, const Eigen::Vector3d& v_W);
+  /// Test hook: the physics substep ODE is given (0 makes ODE assert).
+  void SetSubstepForTest(double dt) { dt_ = dt; }
 
  private:
   friend class WorldBuilder;

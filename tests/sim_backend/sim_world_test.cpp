@@ -99,6 +99,29 @@ TEST(SimWorld, ANonFiniteBodyIsCaughtBeforeOdeSeesIt) {
   EXPECT_EQ(b->Advance().code(), hal::Status::Code::kFault);
 }
 
+// ODE's own assertions (dError / dDebug) would exit() or abort() the process
+// once their handler returns; here one fires inside a physics step
+// (dWorldQuickStep asserts "stepsize must be > 0") and must come back as a
+// fault of that world while the process, and other worlds, go on.
+TEST(SimWorld, AnOdeAssertionInAStepIsAFaultNotAnAbort) {
+  auto other = test::Make(test::Config(test::Sphere({0.38, 0.0, 0.27}, 0.05)));
+  auto b = test::Make(test::Config(std::nullopt));
+  ASSERT_TRUE(test::Run(*b, 2).ok());
+  b->world()->SetSubstepForTest(0.0);
+  const hal::Status s = b->Advance();
+  ASSERT_EQ(s.code(), hal::Status::Code::kFault) << s.ToString();
+  EXPECT_NE(s.message().find("ODE assertion"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("stepsize"), std::string::npos) << s.message();
+  EXPECT_EQ(b->Advance().code(), hal::Status::Code::kFault);
+  hal::JointState js;
+  EXPECT_TRUE(b->ReadJoints(&js).ok());  // reading the last state is still fine
+  b.reset();
+  // the other world in this process still steps, and a new one can be built
+  EXPECT_TRUE(test::Run(*other, 5).ok());
+  auto fresh = test::Make(test::Config(std::nullopt));
+  EXPECT_TRUE(test::Run(*fresh, 5).ok());
+}
+
 std::string ConfigureError(const hal::ObjectSpec& o, const std::string& options = "") {
   SimBackend b;
   hal::Status s = b.OnConfigure(test::Config(o, options));
