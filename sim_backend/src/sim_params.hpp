@@ -25,7 +25,7 @@ struct SimParams {
                                   ///< joint chain (poses, velocities from the joint coordinates);
                                   ///< ignored by quickstep
   // constraint softness (world)
-  double erp = 0.2;               ///< joint error reduction parameter, [0, 1]
+  double erp = 0.6;               ///< joint error reduction parameter, [0, 1]
   double cfm = 1e-7;              ///< joint constraint force mixing, [0, 1]
   // contacts
   double contact_erp = 0.2;                  ///< [0, 1]
