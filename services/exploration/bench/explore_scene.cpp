@@ -33,11 +33,16 @@ struct Trace : exploration::ExplorationObserver {
   bool diag = false;
   int samples = 0;
   int touching_steps[5] = {0, 0, 0, 0, 0};
+  int contact_losses[5] = {0, 0, 0, 0, 0};  // contact -> non-contact transitions
+  bool was_touching[5] = {false, false, false, false, false};
   int deep_steps[5] = {0, 0, 0, 0, 0};   // RCP inside the object's surface
   double min_signed[5] = {1, 1, 1, 1, 1};
   double max_pad_offset[5] = {0, 0, 0, 0, 0};  // |contact - RCP|
   int far_steps[5] = {0, 0, 0, 0, 0};  // pad contact > 12 mm from the RCP (FK off)
   int palm_steps = 0;
+  // fingertip RCP distance to the surface: < 10, 10-20, 20-40, >= 40 mm
+  static constexpr double kDistBins[3] = {0.010, 0.020, 0.040};
+  int dist_hist[5][4] = {};
   double tcp_min = 1.0, tcp_sum = 0.0;
   void Diagnose(const exploration::ProgressSample& p) {
     hal::JointState js;
@@ -48,8 +53,12 @@ struct Trace : exploration::ExplorationObserver {
     const auto ks = kin.Forward(js.position);
     const auto& hand = hw->hand();
     ++samples;
-    for (std::size_t i = 0; i < p.fingers.size() && i < 5; ++i)
-      touching_steps[i] += p.fingers[i] == exploration::FingerState::kContact;
+    for (std::size_t i = 0; i < p.fingers.size() && i < 5; ++i) {
+      const bool touching = p.fingers[i] == exploration::FingerState::kContact;
+      touching_steps[i] += touching;
+      contact_losses[i] += was_touching[i] && !touching;
+      was_touching[i] = touching;
+    }
     int f = 0;
     bool palm = false;
     for (std::size_t r = 0; r < hand.rcps().size(); ++r) {
@@ -67,6 +76,9 @@ struct Trace : exploration::ExplorationObserver {
       if (object->kind == hal::ObjectSpec::Kind::kSphere)
         sd = (x - object->X_WO.translation()).norm() - object->radius;
       min_signed[f] = std::min(min_signed[f], sd);
+      int bin = 0;
+      while (bin < 3 && sd >= kDistBins[bin]) ++bin;
+      ++dist_hist[f][bin];
       deep_steps[f] += sd < 0.0;
       if (info.pad >= 0 && info.pad < static_cast<int>(pads.size()) && pads[info.pad].in_contact)
       {
@@ -83,6 +95,8 @@ struct Trace : exploration::ExplorationObserver {
     if (!diag || samples == 0) return;
     std::printf("diag: contact rate per finger (thumb..little):");
     for (int i = 0; i < 5; ++i) std::printf(" %.2f", static_cast<double>(touching_steps[i]) / samples);
+    std::printf("\ndiag: contact losses per finger:");
+    for (int i = 0; i < 5; ++i) std::printf(" %d", contact_losses[i]);
     std::printf("\ndiag: RCP inside object (steps fraction):");
     for (int i = 0; i < 5; ++i) std::printf(" %.2f", static_cast<double>(deep_steps[i]) / samples);
     std::printf("\ndiag: min signed/unsigned RCP distance [mm]:");
@@ -91,6 +105,12 @@ struct Trace : exploration::ExplorationObserver {
     for (int i = 0; i < 5; ++i) std::printf(" %.1f", 1e3 * max_pad_offset[i]);
     std::printf("\ndiag: steps with pad contact > 12 mm from RCP:");
     for (int i = 0; i < 5; ++i) std::printf(" %d", far_steps[i]);
+    std::printf("\ndiag: RCP distance to surface, fraction < 10 / 10-20 / 20-40 / >= 40 mm:");
+    for (int i = 0; i < 5; ++i)
+      std::printf("  %.2f/%.2f/%.2f/%.2f", static_cast<double>(dist_hist[i][0]) / samples,
+                  static_cast<double>(dist_hist[i][1]) / samples,
+                  static_cast<double>(dist_hist[i][2]) / samples,
+                  static_cast<double>(dist_hist[i][3]) / samples);
     std::printf("\ndiag: palm contact rate %.2f, TCP distance to surface min %.1f mean %.1f mm\n",
                 static_cast<double>(palm_steps) / samples, 1e3 * tcp_min, 1e3 * tcp_sum / samples);
   }
