@@ -29,6 +29,7 @@ const std::vector<Entry>& Table() {
       TX_REAL(velocity.k_cs), TX_REAL(velocity.k_cs_perp), TX_REAL(velocity.rcp_max_force),
       TX_REAL(velocity.tcp_max_force),
       TX_REAL(contact.normal_radius), TX_INT(contact.max_hull_points),
+      TX_REAL(contact.normal_reuse_distance), TX_INT(contact.normal_max_age), TX_REAL(contact.press_speed),
       TX_REAL(deadlock.filter_tau), TX_INT(deadlock.speed_window_steps),
       TX_REAL(deadlock.nu_tcp_min), TX_REAL(deadlock.nu_rcp_min),
       TX_REAL(deadlock.nu_rcp2_min), TX_REAL(deadlock.nu_tcp_max), TX_INT(deadlock.warmup_steps),
