@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "tactex/exploration/control_core.hpp"
 #include "tactex/exploration/coupling.hpp"
 #include "tactex/exploration/deadlock_detector.hpp"
 #include "tactex/exploration/normal_estimator.hpp"
@@ -89,6 +90,62 @@ TEST(NormalEstimator, ProjectionLiesInTheTangentPlane) {
     EXPECT_NEAR(t.dot(n), 0.0, 1e-12);
     EXPECT_LT((v - t).cross(n).norm(), 1e-12);  // only the normal part removed
   }
+}
+
+TEST(NormalEstimator, ContactStateSlidesInTheTangentPlaneAndPresses) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d v(g(rng), g(rng), g(rng));
+    const Eigen::Vector3d t = ProjectOntoTangentPlane(v, n);
+    // the paper's literal projection, plus the press along -n
+    const Eigen::Vector3d plain = ContactStateVelocity(v, 2.0 * n, 0.006, false);
+    EXPECT_NEAR(plain.dot(n), -0.006, 1e-12);
+    EXPECT_LT((plain + 0.006 * n - t).norm(), 1e-12);
+    // keep_speed: same direction in the plane, the primary speed
+    const Eigen::Vector3d kept = ContactStateVelocity(v, n, 0.006, true);
+    EXPECT_NEAR(kept.dot(n), -0.006, 1e-12);
+    const Eigen::Vector3d slide = kept + 0.006 * n;
+    EXPECT_NEAR(slide.norm(), v.norm(), 1e-12);
+    EXPECT_GT(slide.normalized().dot(t.normalized()), 1.0 - 1e-12);
+  }
+  // a primary velocity straight into the surface has no direction to slide in
+  const Eigen::Vector3d n(0, 0, 1);
+  EXPECT_LT((ContactStateVelocity(Eigen::Vector3d(0, 0, -0.05), n, 0.0, true)).norm(), 1e-12);
+}
+
+// Late in a run only the attractive sources inside the object remain, and
+// their mean is the object's centre. The small reconfiguration's TCP goal
+// taken literally at that mean pulls the palm onto the object; placed around
+// the object (at the TCP's distance) it leaves the TCP to P_r', which pushes
+// it off.
+TEST(Reconfiguration, TcpGoalAroundTheObjectDoesNotPullThePalmOntoIt) {
+  ObjectEstimate est;
+  est.extents = Eigen::Vector3d::Constant(0.1);
+  const Eigen::Vector3d tcp(0.0, 0.0, 0.09);
+  double inward[2];
+  for (int around = 0; around < 2; ++around) {
+    ExplorationParams p;
+    p.deadlock.tcp_goal_around_object = around == 1;
+    ControlCore core(p, est);
+    // consume every source but the ones within 3 cm of the centre
+    ControlInput consume;
+    const PointSet& a = core.field().attractive();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a.At(i).norm() > 0.03) consume.fingers.push_back({0, 0, a.At(i), Eigen::Vector3d::UnitY()});
+    ControlOutput out;
+    core.UpdateSources(consume, &out);
+    ASSERT_GT(core.field().attractive().size(), 0u);
+    ASSERT_LT(core.field().AttractiveMean().norm(), 1e-9);
+    ControlInput in;
+    in.reconfiguring = true;
+    in.p_tcp_W = tcp;
+    core.Update(in, &out);
+    inward[around] = -out.v_tcp_W.dot(tcp.normalized());
+  }
+  EXPECT_GT(inward[0], 0.0) << "the literal goal pulls the TCP toward the object";
+  EXPECT_LT(inward[1], 0.0) << "around the object, the TCP is pushed off";
 }
 
 TEST(VelocityDecomposition, SplitsAgainstTheFingerPlane) {

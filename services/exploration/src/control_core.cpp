@@ -74,11 +74,9 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
       const NormalEstimate est = ContactNormal(f.pad, in.step, contact->p_W, hint);
       out->normals[i] = est;
       // contact state: v projected onto the tangent plane; else the primary v
-      if (est.valid && !in.reconfiguring) {
-        v = ProjectOntoTangentPlane(v, est.n_W);
-        // ... plus a slight press so the sliding finger keeps its contact
-        v -= params_.contact.press_speed * est.n_W.normalized();
-      }
+      if (est.valid && !in.reconfiguring)
+        v = ContactStateVelocity(v, est.n_W, params_.contact.press_speed,
+                                 params_.contact.keep_speed);
       if (est.valid)
         for (ContactPoint& cp : out->new_contacts)
           if (cp.pad == f.pad) {
@@ -127,7 +125,16 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
   } else {
     // IV.E: TCP in P_r' plus one attractive source at the mean of P_a
     PointSet goal;
-    goal.Push(field_.AttractiveMean(), 1.0);
+    Eigen::Vector3d target = field_.AttractiveMean();
+    if (params_.deadlock.tcp_goal_around_object) {
+      // toward the side of the remaining sources, at the TCP's present
+      // distance from the estimated centre
+      const Eigen::Vector3d o = field_.space().X_WB.translation();
+      const Eigen::Vector3d d = target - o;
+      const double r = (in.p_tcp_W - o).norm();
+      target = d.norm() > 1e-3 ? Eigen::Vector3d(o + r * d.normalized()) : in.p_tcp_W;
+    }
+    goal.Push(target, 1.0);
     std::vector<SourceGroup> g = groups;
     g.push_back({&goal, AttractiveCoefficient(params_.field.C_a, 1.0)});
     out->v_tcp_W = VelocityFromGradient(Gradient(in.p_tcp_W, g), vp.k_v, vp.v_max_tcp);

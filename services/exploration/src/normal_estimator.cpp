@@ -107,4 +107,13 @@ Eigen::Vector3d ProjectOntoTangentPlane(const Eigen::Vector3d& v, const Eigen::V
   return v - (v.dot(n) / nn) * n;
 }
 
+Eigen::Vector3d ContactStateVelocity(const Eigen::Vector3d& v, const Eigen::Vector3d& n,
+                                     double press_speed, bool keep_speed) {
+  const Eigen::Vector3d u = n.normalized();
+  Eigen::Vector3d t = ProjectOntoTangentPlane(v, u);
+  const double nt = t.norm();
+  if (keep_speed && nt > 1e-9) t *= v.norm() / nt;
+  return t - press_speed * u;
+}
+
 }  // namespace tactex::exploration

@@ -25,4 +25,12 @@ NormalEstimate EstimateContactNormal(const Eigen::Vector3d& p_c_W,
 /// Projection of v onto the tangent plane with unit normal n (paper IV.D, Fig. 3).
 Eigen::Vector3d ProjectOntoTangentPlane(const Eigen::Vector3d& v, const Eigen::Vector3d& n);
 
+/// The contact state's RCP velocity (paper IV.D) from the primary velocity v
+/// and the outward contact normal n: v projected onto the tangent plane, its
+/// length restored to |v| when keep_speed (the projection alone slows a finger
+/// whose primary velocity points mostly into the surface), plus press_speed
+/// along -n so the sliding finger keeps its contact.
+Eigen::Vector3d ContactStateVelocity(const Eigen::Vector3d& v, const Eigen::Vector3d& n,
+                                     double press_speed, bool keep_speed);
+
 }  // namespace tactex::exploration

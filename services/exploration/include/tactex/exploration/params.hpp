@@ -65,6 +65,14 @@ struct ContactParams {
   /// the surface (along -n_est) at this speed, so a finger sliding over a
   /// curved surface keeps its contact [m/s]; 0 = pure projection.
   double press_speed = 0.006;
+  /// Contact state: the tangent projection keeps the primary velocity's
+  /// length (true) or is the plain projection (false, the paper's literal
+  /// reading). The projection alone leaves a finger whose primary velocity
+  /// points mostly into the surface (late in a run, when the remaining
+  /// attractive sources lie inside the object) crawling at a fraction of it;
+  /// keeping the length measured +0.033 +- 0.012 coverage over 90 paired runs
+  /// (nine scenes x ten start poses, docs/RESULTS.md).
+  bool keep_speed = true;
   void Validate() const;
 };
 
@@ -91,6 +99,13 @@ struct DeadlockParams {
   int refractory_steps = 120;
   int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
   int large_steps = 50;          ///< duration of the move back to the start [steps]
+  /// Small reconfiguration: the TCP's extra attractive source lies in the
+  /// direction of the remaining P_a's mean as seen from the estimated object
+  /// centre, at the TCP's present distance from that centre (true), or at the
+  /// mean itself (false, the paper's literal reading). Late in a run the
+  /// remaining sources are the ones inside the object, and the literal goal
+  /// pulls the palm onto the object, where it stays (docs/RESULTS.md).
+  bool tcp_goal_around_object = true;
   void Validate() const;
 };
 
