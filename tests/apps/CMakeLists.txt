@@ -1,4 +1,8 @@
-# end-to-end tests of the command-line programs
+# end-to-end tests of the command-line programs (the client exists only with
+# the DDS service: -DTACTEX_BUILD_DDS=OFF builds the core and the sim without it)
+if(NOT TARGET tactex)
+  return()
+endif()
 set(_tactex $<TARGET_FILE:tactex>)
 add_test(NAME apps.scenes_lists_the_paper_scenes COMMAND ${_tactex} scenes)
 set_tests_properties(apps.scenes_lists_the_paper_scenes PROPERTIES

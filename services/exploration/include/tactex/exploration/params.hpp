@@ -70,8 +70,9 @@ struct ContactParams {
   /// reading). The projection alone leaves a finger whose primary velocity
   /// points mostly into the surface (late in a run, when the remaining
   /// attractive sources lie inside the object) crawling at a fraction of it;
-  /// keeping the length measured +0.033 +- 0.012 coverage over 90 paired runs
-  /// (nine scenes x ten start poses, docs/RESULTS.md).
+  /// keeping the length measured +0.017 mean coverage over nine scenes x ten
+  /// start poses, +0.020 together with deadlock.tcp_goal_around_object
+  /// (docs/RESULTS.md).
   bool keep_speed = true;
   void Validate() const;
 };

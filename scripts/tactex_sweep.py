@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""Mean coverage of one parameter set over every shipped scene and several start poses.
+
+usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML]
+                       [--standoffs 0.054,0.057,...] [--jobs J] [--steps N] [--tag TAG]
+
+Runs build/services/exploration/tactex_explore_scene (the exploration core on the ODE
+backend, no DDS) for each scene of models/scenes and each initial TCP standoff, with the
+overrides given (the names a goal's overrides use, see param_overrides.hpp) and the
+simulation options given (sim_backend/README.md), then prints the mean coverage per scene
+and over all runs, and the largest number of reconfigurations. One run of a 2500-step
+exploration is a sample of a chaotic process (docs/RESULTS.md): compare parameter sets on
+these means, ideally on two different standoff sets.
+"""
+import argparse
+import concurrent.futures as cf
+import os
+import re
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TOOL = os.path.join(ROOT, "build", "services", "exploration", "tactex_explore_scene")
+RUN_LINE = re.compile(r"reconfigurations (\d+) small \+ (\d+) large")
+COVERAGE = re.compile(r"coverage ([\d.]+)")
+
+
+def parse_args():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--params", default="", help="overrides by dotted name, comma-separated")
+    ap.add_argument("--sim-options", default="", help="ODE backend options (YAML flow map)")
+    ap.add_argument("--standoffs", default="0.054,0.057,0.060,0.063,0.066",
+                    help="initial TCP standoffs [m], comma-separated")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=2500)
+    ap.add_argument("--tag", default="run")
+    a = ap.parse_args()
+    try:
+        a.standoff_list = [float(s) for s in a.standoffs.split(",") if s]
+    except ValueError:
+        ap.error("--standoffs: comma-separated numbers in metres, e.g. 0.054,0.06")
+    if not a.standoff_list or any(not 0.02 <= s <= 0.2 for s in a.standoff_list):
+        ap.error("--standoffs: each value must lie in [0.02, 0.2] m")
+    if a.jobs < 1 or a.steps < 1:
+        ap.error("--jobs and --steps must be >= 1")
+    return a
+
+
+def scenes():
+    d = os.path.join(ROOT, "models", "scenes")
+    return sorted(f[:-5] for f in os.listdir(d) if f.endswith(".yaml"))
+
+
+def run_one(args, scene, standoff):
+    params = "init.standoff=%g" % standoff + ("," + args.params if args.params else "")
+    env = dict(os.environ, TACTEX_PARAMS=params, TACTEX_SIM_OPTIONS=args.sim_options)
+    p = subprocess.run([TOOL, scene, str(args.steps)], env=env, capture_output=True, text=True)
+    cov, nr = COVERAGE.search(p.stdout), RUN_LINE.search(p.stdout)
+    if p.returncode != 0 or cov is None or nr is None:
+        sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %
+                         (scene, standoff, p.returncode, p.stdout[-300:], p.stderr[-300:]))
+        return scene, standoff, None, None
+    return scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2))
+
+
+def main():
+    args = parse_args()
+    if not os.access(TOOL, os.X_OK):
+        sys.exit("tactex_sweep: %s not found; run ./scripts/build.sh first" % TOOL)
+    runs = [(s, so) for s in scenes() for so in args.standoff_list]
+    with cf.ThreadPoolExecutor(args.jobs) as ex:
+        results = list(ex.map(lambda r: run_one(args, *r), runs))
+    ok = [r for r in results if r[2] is not None]
+    by_scene = {}
+    for scene, _, cov, _ in ok:
+        by_scene.setdefault(scene, []).append(cov)
+    for scene, covs in by_scene.items():
+        print("%-36s %.3f" % (scene, statistics.mean(covs)))
+    print("%s: mean coverage %.3f over %d runs (%d failed), max reconfigurations %d" %
+          (args.tag, statistics.mean(r[2] for r in ok) if ok else float("nan"), len(ok),
+           len(results) - len(ok), max((r[3] for r in ok), default=0)))
+    return 0 if len(ok) == len(results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
