@@ -28,7 +28,7 @@ extern "C" void OnOdeFatal(int num, const char* msg, va_list ap) {
   // ODE would exit()/abort() if this returned. ODE is C++ built with unwind
   // tables, so the exception travels out through its frames to the caller's
   // catch (SimWorld::Advance, the backend's Configure); that world is then
-  // faulted for good and only destroyed.
+  // faulted for good and never stepped again.
   throw OdeFatalError(Format("ODE assertion", num, msg, ap));
 }
 

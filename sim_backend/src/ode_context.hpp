@@ -25,7 +25,7 @@ class OdeFatalError : public std::runtime_error {
 /// throws OdeFatalError instead, which unwinds out of the failing ODE call
 /// (ODE is C++ with unwind tables). SimWorld::Advance turns it into a
 /// Status::Fault naming the assertion and refuses further steps; the world is
-/// then only destroyed (a new Configure builds a new one), since ODE's state
+/// never stepped again (a new Configure builds a new one), since ODE's state
 /// after an interrupted call is not trusted. They are not expected at run
 /// time: every command is validated (finite, in range) before it reaches ODE,
 /// and every body's state is checked before and after each substep, so a
