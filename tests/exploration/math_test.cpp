@@ -148,6 +148,38 @@ TEST(Reconfiguration, TcpGoalAroundTheObjectDoesNotPullThePalmOntoIt) {
   EXPECT_LT(inward[1], 0.0) << "around the object, the TCP is pushed off";
 }
 
+// palm.yield_in_contact: with a palm pad touching, the TCP velocity keeps no
+// part along the palm normal (into the object); without contact, or with the
+// option off, it is the fingers' weighted velocity unchanged.
+TEST(PalmYield, TheTcpDoesNotPushATouchingPalmIntoTheObject) {
+  ObjectEstimate est;
+  est.extents = Eigen::Vector3d::Constant(0.1);
+  ControlInput in;
+  in.p_tcp_W = Eigen::Vector3d(0.0, 0.0, 0.12);
+  in.fingers.push_back({1, 1, Eigen::Vector3d(0.02, 0.0, 0.09), Eigen::Vector3d::UnitY()});
+  in.fingers.push_back({2, 2, Eigen::Vector3d(-0.02, 0.0, 0.09), Eigen::Vector3d::UnitY()});
+  const auto v_tcp = [&](bool yield, bool palm_contact, const Eigen::Vector3d& n) {
+    ExplorationParams p;
+    p.palm.yield_in_contact = yield;
+    ControlCore core(p, est);
+    ControlInput i = in;
+    i.palm_n_W = n;
+    if (palm_contact) i.contacts.push_back({5, true, Eigen::Vector3d(0.0, 0.0, 0.11)});
+    ControlOutput out;
+    core.Update(i, &out);
+    return out.v_tcp_W;
+  };
+  const Eigen::Vector3d free = v_tcp(false, false, Eigen::Vector3d::Zero());
+  ASSERT_GT(free.norm(), 1e-4);
+  const Eigen::Vector3d n = (free + Eigen::Vector3d(free.y(), -free.x(), 0.0)).normalized();
+  ASSERT_GT(free.dot(n), 0.0);
+  EXPECT_NEAR(v_tcp(true, true, n).dot(n), 0.0, 1e-12);
+  EXPECT_LT((v_tcp(true, true, n) - (free - free.dot(n) * n)).norm(), 1e-12);
+  EXPECT_LT((v_tcp(true, false, n) - free).norm(), 1e-12);   // no palm contact
+  EXPECT_LT((v_tcp(false, true, n) - free).norm(), 1e-12);   // option off
+  EXPECT_LT((v_tcp(true, true, -n) - free).norm(), 1e-12);   // moving away: kept
+}
+
 TEST(VelocityDecomposition, SplitsAgainstTheFingerPlane) {
   const Eigen::Vector3d axis(0.0, 2.0, 0.0);  // unnormalised joint axis
   const Eigen::Vector3d v(0.3, -0.4, 0.5);

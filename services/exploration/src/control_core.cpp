@@ -122,6 +122,13 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
     }
     out->v_tcp_W = VelocityFromGradient(
         -TcpVelocity(parts, weights, vp.k_cs, vp.k_cs_perp), 1.0, vp.v_max_tcp);
+    const bool palm_touches = std::any_of(in.contacts.begin(), in.contacts.end(),
+                                          [](const PadContact& c) { return c.is_palm; });
+    const double n2 = in.palm_n_W.squaredNorm();
+    if (params_.palm.yield_in_contact && palm_touches && n2 > 1e-12) {
+      const double into = out->v_tcp_W.dot(in.palm_n_W) / n2;
+      if (into > 0.0) out->v_tcp_W -= into * in.palm_n_W;
+    }
   } else {
     // IV.E: TCP in P_r' plus one attractive source at the mean of P_a
     PointSet goal;

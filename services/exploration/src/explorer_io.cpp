@@ -62,6 +62,7 @@ void Explorer::Io::BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd&
   ks = kin.Forward(q);
   in->step = step;
   in->p_tcp_W = kin.RcpPosition(ks, hand.tcp_rcp());
+  in->palm_n_W = kin.PalmNormal(ks);
   in->fingers.clear();
   rcp_p->clear();
   for (int r : finger_rcps) {

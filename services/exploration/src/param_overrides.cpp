@@ -37,6 +37,7 @@ const std::vector<Entry>& Table() {
       TX_INT(deadlock.refractory_steps), TX_INT(deadlock.max_small_steps), TX_INT(deadlock.large_steps),
       TX_BOOL(deadlock.tcp_goal_around_object),
       TX_BOOL(palm.enabled), TX_REAL(palm.d_m), TX_REAL(palm.gain), TX_REAL(palm.max_torque),
+      TX_BOOL(palm.yield_in_contact),
       TX_BOOL(coupling.enabled), TX_REAL(coupling.omega_max), TX_REAL(coupling.gamma_max),
       TX_REAL(coupling.F0), TX_REAL(coupling.exponent),
       TX_REAL(init.standoff), TX_INT(init.move_steps), TX_INT(init.settle_steps), TX_INT(init.ik_iterations),

@@ -30,6 +30,8 @@ struct ControlInput {
   int step = 0;
   bool reconfiguring = false;  ///< small reconfiguration (IV.E)
   Eigen::Vector3d p_tcp_W = Eigen::Vector3d::Zero();
+  /// unit palm normal (out of the inner palm face, paper IV.F); zero if unknown
+  Eigen::Vector3d palm_n_W = Eigen::Vector3d::Zero();
   std::vector<FingerInput> fingers;
   std::vector<PadContact> contacts;
 };

@@ -116,6 +116,12 @@ struct PalmParams {
   double d_m = 0.10;        ///< attractive sources within d_m of the TCP [m]
   double gain = 1.5;        ///< angular velocity per radian [1/s]
   double max_torque = 0.0;  ///< [N m], <= 0 backend default
+  /// While a palm pad touches the object, the TCP velocity loses its part
+  /// along the palm normal (toward the object), so the palm slides instead of
+  /// pressing itself onto it. Off by default (the paper's palm only senses):
+  /// measured +0.013 / +0.020 mean coverage on two sets of 45 runs, but up
+  /// on some scenes and down on others (docs/RESULTS.md).
+  bool yield_in_contact = false;
   void Validate() const;
 };
 
