@@ -45,7 +45,7 @@ struct VelocityParams {
   /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
   double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
-  double k_cs_perp = 1.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp
+  double k_cs_perp = 3.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp (1.0 / 1.5 / 2.0 / 3.0 / 4.0: nine-scene mean 0.757 / 0.780 / 0.796 / 0.801 / 0.787, docs/RESULTS.md)
   /// Virtual actuator force limit [N], <= 0 backend default. 30 N stretched
   /// the sim's finger chains (FK off by up to 5 cm, tips "inside" the object).
   double rcp_max_force = 10.0;
