@@ -62,7 +62,8 @@ void Explorer::Io::BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd&
   ks = kin.Forward(q);
   in->step = step;
   in->p_tcp_W = kin.RcpPosition(ks, hand.tcp_rcp());
-  in->palm_n_W = kin.PalmNormal(ks);
+  palm_n_W = kin.PalmNormal(ks);
+  in->palm_n_W = palm_n_W;
   in->fingers.clear();
   rcp_p->clear();
   for (int r : finger_rcps) {
@@ -136,7 +137,7 @@ hal::JointCommand Explorer::Io::JointVelocityCommand(const hal::Kinematics& kin,
   tasks.push_back({hand.tcp_rcp(), out.v_tcp_W, 2.0});
   hal::PalmOrientationTask palm;
   if (out.has_palm_target) {
-    const Eigen::Vector3d n = kin.PalmNormal(ks);
+    const Eigen::Vector3d& n = palm_n_W;  // of the reading that built the input
     const Eigen::Vector3d axis = n.cross(out.palm_target_W);
     const double angle = std::atan2(axis.norm(), n.dot(out.palm_target_W));
     if (axis.norm() > 1e-9) palm.w_W = params.palm.gain * angle * axis.normalized();

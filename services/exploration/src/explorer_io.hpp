@@ -36,6 +36,7 @@ struct Explorer::Io {
   Eigen::VectorXd coupling_k;    ///< k_j per finger dof (hand.finger_dofs() order)
   SpeedMeter speed_meter;  ///< over deadlock.speed_window_steps periods
   hal::KinematicsState ks;             ///< of the last reading
+  Eigen::Vector3d palm_n_W = Eigen::Vector3d::UnitZ();  ///< palm normal of the last reading
   Eigen::VectorXd q_from;               ///< where a large reconfiguration started
 };
 
