@@ -14,5 +14,6 @@ max_object_extent: 2.0        # [m]
 control_period_s: 0.04        # T [s]
 evaluate_quality: true        # coverage / error against the simulation's ground truth
 result_warm_reserve_mb: 8     # resident heap kept for the next result's payload (0: off); docs/BENCHMARKS.md
+progress_min_interval_ms: 2   # live progress at most once per interval (0: every step); the result keeps every row
 # qos_profile_file: /usr/share/tactex/config/tactex_qos.xml
 # mesh_dirs: [/usr/share/tactex/models]

@@ -79,15 +79,17 @@ struct Recorder {
   std::map<GoalId, std::vector<exploration::ContactPoint>> points;
   std::map<GoalId, std::vector<exploration::ReconfigurationEvent::Kind>> events;
   std::map<GoalId, int> progress;
+  std::map<GoalId, int> last_progress_step;
   ClientCallbacks Callbacks() {
     ClientCallbacks cb;
     cb.on_status = [this](const GoalStatusInfo& s) {
       std::lock_guard<std::mutex> l(m);
       states[s.id].push_back(s.state);
     };
-    cb.on_progress = [this](const GoalId& id, const exploration::ProgressSample&, std::uint64_t) {
+    cb.on_progress = [this](const GoalId& id, const exploration::ProgressSample& p, std::uint64_t) {
       std::lock_guard<std::mutex> l(m);
       ++progress[id];
+      last_progress_step[id] = std::max(last_progress_step[id], p.step);
     };
     cb.on_cloud = [this](const GoalId& id, std::uint32_t seq, const std::vector<exploration::ContactPoint>& p) {
       std::lock_guard<std::mutex> l(m);

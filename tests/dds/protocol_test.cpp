@@ -235,6 +235,44 @@ TEST(Protocol, MoreGoalsThanDefaultInstanceLimitAllGetStatusAndResult) {
 namespace tactex::dds::test {
 namespace {
 
+TEST(Protocol, LiveProgressIsDecimatedToTheConfiguredRateAndEndsWithTheLastStep) {
+  ServiceConfig cfg = MakeConfig("stub");  // unpaced: thousands of steps per second
+  cfg.progress_min_interval_ms = 200.0;
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const GoalId id = client.SendGoal(SphereGoal(400));
+  auto res = client.WaitForResult(id, kWait);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->state, GoalState::kSucceeded) << res->message;
+  EXPECT_EQ(res->history.size(), 400u) << "the result keeps every step's row";
+  EXPECT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return rec.last_progress_step[id] == res->steps;
+  })) << "the last step's progress was held back and never sent";
+  std::lock_guard<std::mutex> l(rec.m);
+  // first step, one per 200 ms of the run, the last step
+  const int allowed = 2 + static_cast<int>(res->wall_time_s / 0.2) + 1;
+  EXPECT_GE(rec.progress[id], 2);
+  EXPECT_LE(rec.progress[id], allowed) << "run took " << res->wall_time_s << " s";
+}
+
+TEST(ServiceConfigProgress, IntervalIsBounded) {
+  EXPECT_EQ(ParseServiceConfig("progress_min_interval_ms: 0").progress_min_interval_ms, 0.0);
+  for (const char* bad : {"progress_min_interval_ms: -1", "progress_min_interval_ms: 5000",
+                          "progress_min_interval_ms: .nan"}) {
+    try {
+      ParseServiceConfig(bad).Validate();
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("progress_min_interval_ms"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[0, 1000]"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Protocol, ShutdownAbortsTheRunningGoalWithAReasonAndFlushesItsResult) {
   ServiceConfig cfg = MakeConfig("stub");
   cfg.backend_options_yaml = "time_scale: 0.5";  // 20 ms per step: still running at Stop()

@@ -388,6 +388,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   env.backend_options_yaml = config_.backend_options_yaml;
   env.control_period_s = config_.control_period_s;
   env.evaluate_quality = config_.evaluate_quality;
+  env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
   env.write_progress = [this, id = rec->id](const exploration::ProgressSample& p, std::uint64_t stamp) {
     msg::Progress m = detail::ToIdl(id, p, stamp);
     return progress_w_->write(&m);

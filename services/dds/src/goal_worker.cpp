@@ -31,16 +31,25 @@ GoalResult Aborted(ReasonCode code, const std::string& why) {
 // runs on the control loop's thread: copy, short lock, notify, return.
 // Progress is written here directly: a hand-off to the publisher thread cost
 // a wake-up plus a second runnable thread on 2 cores (docs/BENCHMARKS.md).
+// It is decimated to one write per env.progress_min_interval_ns, so the cost
+// of each progress reader is bounded by that rate, not by the step rate.
 class GoalWorker::Observer final : public exploration::ExplorationObserver {
  public:
   Observer(GoalOutbox* box, const std::function<void()>& notify, const WorkerEnv& env)
       : box_(box), notify_(notify), env_(env) {}
   void OnProgress(const exploration::ProgressSample& p) override {
     history.push_back(p);
-    if (env_.write_progress && !env_.write_progress(p, MonotonicNs())) {
-      std::lock_guard<std::mutex> lock(box_->mutex);
-      ++box_->dropped;
+    if (!env_.write_progress) return;
+    const std::uint64_t now = MonotonicNs();
+    if (written_ && now - last_write_ns_ < env_.progress_min_interval_ns) {
+      unsent_ = true;  // history.back() goes out later or in FlushProgress
+      return;
     }
+    Write(p, now);
+  }
+  /// after the last step: the final step's progress goes out if it was held back
+  void FlushProgress() {
+    if (unsent_ && !history.empty()) Write(history.back(), MonotonicNs());
   }
   void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
     std::lock_guard<std::mutex> lock(box_->mutex);
@@ -66,6 +75,17 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
   std::vector<exploration::ReconfigurationEvent> events;
 
  private:
+  void Write(const exploration::ProgressSample& p, std::uint64_t now) {
+    written_ = true;
+    unsent_ = false;
+    last_write_ns_ = now;
+    if (!env_.write_progress(p, now)) {
+      std::lock_guard<std::mutex> lock(box_->mutex);
+      ++box_->dropped;
+    }
+  }
+  bool written_ = false, unsent_ = false;
+  std::uint64_t last_write_ns_ = 0;
   GoalOutbox* box_;
   const std::function<void()>& notify_;
   const WorkerEnv& env_;
@@ -147,6 +167,7 @@ GoalResult GoalWorker::Execute() {
     ++timed;
     if (out.finished || !out.status.ok()) break;
   }
+  observer.FlushProgress();
   hw.Deactivate();
 
   const exploration::ExplorationResult& er = explorer.result();

@@ -43,6 +43,9 @@ struct WorkerEnv {
   /// loop's thread; false when it was dropped. Must never wait for a reader:
   /// a BEST_EFFORT KEEP_LAST(1) writer with a short max_blocking_time.
   std::function<bool(const exploration::ProgressSample&, std::uint64_t)> write_progress;
+  /// at most one progress write per this interval [ns]; the first and the
+  /// last step are always written (ServiceConfig::progress_min_interval_ms)
+  std::uint64_t progress_min_interval_ns = 0;
 };
 
 class GoalWorker {

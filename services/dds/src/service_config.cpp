@@ -39,6 +39,9 @@ void ServiceConfig::Validate() const {
         "max_object_extent", "in (0, 10] m");
   Range(std::isfinite(control_period_s) && control_period_s >= 1e-4 && control_period_s <= 1.0,
         "control_period_s", "in [1e-4, 1] s");
+  Range(std::isfinite(progress_min_interval_ms) && progress_min_interval_ms >= 0.0 &&
+            progress_min_interval_ms <= 1000.0,
+        "progress_min_interval_ms", "in [0, 1000] ms");
   Range(result_warm_reserve_mb >= 0 && result_warm_reserve_mb <= 1024, "result_warm_reserve_mb", "in [0, 1024] MiB");
 }
 
@@ -77,6 +80,7 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "control_period_s") c.control_period_s = v.as<double>();
       else if (key == "evaluate_quality") c.evaluate_quality = v.as<bool>();
       else if (key == "result_warm_reserve_mb") c.result_warm_reserve_mb = v.as<int>();
+      else if (key == "progress_min_interval_ms") c.progress_min_interval_ms = v.as<double>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");

@@ -25,6 +25,13 @@ struct ServiceConfig {
   double max_object_extent = 2.0;       ///< largest estimate/scene extent [m]
   double control_period_s = 0.04;       ///< T [s]
   bool evaluate_quality = true;         ///< compute coverage etc. when ground truth exists
+  /// Live progress of a goal goes on the wire at most once per this interval
+  /// [ms], 0..1000, 0 = every step; the first and the last step always go,
+  /// and the result keeps every step's row. At the paper's 40 ms period every
+  /// step goes; a simulation running faster than real time is decimated, so
+  /// each progress reader (live or stalled) costs the control loop one send
+  /// per interval instead of one per step (docs/BENCHMARKS.md).
+  double progress_min_interval_ms = 2.0;
   /// Resident free heap the publisher keeps for the next result's payload
   /// [MiB], 0..1024 (grows to 1.25x the last result); 0 off. Nonzero sets
   /// glibc's mmap threshold (32 MiB) and trim threshold (128 MiB) process-wide.
