@@ -3,6 +3,7 @@
 
 usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML]
                        [--standoffs 0.054,0.057,...] [--jobs J] [--steps N] [--tag TAG]
+                       [--scenes NAME,...] [--build DIR]
 
 Runs build/services/exploration/tactex_explore_scene (the exploration core on the ODE
 backend, no DDS) for each scene of models/scenes and each initial TCP standoff, with the
@@ -21,7 +22,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TOOL = os.path.join(ROOT, "build", "services", "exploration", "tactex_explore_scene")
+TOOL_IN_BUILD = os.path.join("services", "exploration", "tactex_explore_scene")
 RUN_LINE = re.compile(r"reconfigurations (\d+) small \+ (\d+) large")
 COVERAGE = re.compile(r"coverage ([\d.]+)")
 
@@ -35,6 +36,9 @@ def parse_args():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--steps", type=int, default=2500)
     ap.add_argument("--tag", default="run")
+    ap.add_argument("--scenes", default="", help="scene names, comma-separated (default: all shipped)")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"),
+                    help="build tree whose tactex_explore_scene (and backend plugins) to run")
     a = ap.parse_args()
     try:
         a.standoff_list = [float(s) for s in a.standoffs.split(",") if s]
@@ -44,6 +48,12 @@ def parse_args():
         ap.error("--standoffs: each value must lie in [0.02, 0.2] m")
     if a.jobs < 1 or a.steps < 1:
         ap.error("--jobs and --steps must be >= 1")
+    known = scenes()
+    a.scene_list = [s for s in a.scenes.split(",") if s] or known
+    for s in a.scene_list:
+        if s not in known:
+            ap.error("--scenes: unknown scene '%s' (shipped: %s)" % (s, ", ".join(known)))
+    a.tool = os.path.join(a.build, TOOL_IN_BUILD)
     return a
 
 
@@ -55,7 +65,7 @@ def scenes():
 def run_one(args, scene, standoff):
     params = "init.standoff=%g" % standoff + ("," + args.params if args.params else "")
     env = dict(os.environ, TACTEX_PARAMS=params, TACTEX_SIM_OPTIONS=args.sim_options)
-    p = subprocess.run([TOOL, scene, str(args.steps)], env=env, capture_output=True, text=True)
+    p = subprocess.run([args.tool, scene, str(args.steps)], env=env, capture_output=True, text=True)
     cov, nr = COVERAGE.search(p.stdout), RUN_LINE.search(p.stdout)
     if p.returncode != 0 or cov is None or nr is None:
         sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %
@@ -66,9 +76,9 @@ def run_one(args, scene, standoff):
 
 def main():
     args = parse_args()
-    if not os.access(TOOL, os.X_OK):
-        sys.exit("tactex_sweep: %s not found; run ./scripts/build.sh first" % TOOL)
-    runs = [(s, so) for s in scenes() for so in args.standoff_list]
+    if not os.access(args.tool, os.X_OK):
+        sys.exit("tactex_sweep: %s not found; run ./scripts/build.sh first" % args.tool)
+    runs = [(s, so) for s in args.scene_list for so in args.standoff_list]
     with cf.ThreadPoolExecutor(args.jobs) as ex:
         results = list(ex.map(lambda r: run_one(args, *r), runs))
     ok = [r for r in results if r[2] is not None]

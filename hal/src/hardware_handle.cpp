@@ -1,9 +1,19 @@
 #include "tactex/hal/hardware_handle.hpp"
 
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace tactex::hal {
+namespace {
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 const char* StateName(HardwareHandle::State s) {
   switch (s) {
@@ -51,6 +61,7 @@ Status HardwareHandle::Configure(const BackendConfig& config) {
     return Status::Unsupported("backend '" + name_ + "' provides no joint or tactile interface");
   }
   ik_.reset();
+  timing_ = AdvanceTiming{};
   if (!loaded_.backend->cartesian()) {
     DifferentialIkParams p;
     p.dt = config.control_period_s;
@@ -117,7 +128,13 @@ Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
 
 Status HardwareHandle::Advance() {
   if (Status s = Require(State::kActive, "Advance"); !s.ok()) return s;
-  return Track(loaded_.backend->Advance());
+  const double t0 = ThreadCpuSeconds();
+  Status s = Track(loaded_.backend->Advance());
+  const double dt = ThreadCpuSeconds() - t0;
+  ++timing_.calls;
+  timing_.cpu_s += dt;
+  timing_.max_cpu_s = std::max(timing_.max_cpu_s, dt);
+  return s;
 }
 
 double HardwareHandle::Now() const { return loaded_.backend->Now(); }

@@ -176,7 +176,12 @@ int main(int argc, char** argv) {
   cfg.object = scene.object;
   if (backend == "stub") cfg.options_yaml = "time_scale: 0\n";
   if (const char* o = std::getenv("TACTEX_SIM_OPTIONS")) cfg.options_yaml = o;
-  if (!hw.Configure(cfg).ok() || !hw.Activate().ok()) return 1;
+  hal::Status up = hw.Configure(cfg);
+  if (up.ok()) up = hw.Activate();
+  if (!up.ok()) {
+    std::fprintf(stderr, "%s backend: %s\n", backend.c_str(), up.ToString().c_str());
+    return 1;
+  }
   exploration::ObjectEstimate est;
   if (scene.object.kind == hal::ObjectSpec::Kind::kMesh) {
     // meshes: the box from the ground truth's samples (simulation only)
@@ -205,6 +210,13 @@ int main(int argc, char** argv) {
               r.attractive_initial, r.attractive_remaining.size(), r.reconfigurations_small,
               r.reconfigurations_large, wall);
   if (!st.ok()) std::printf("status: %s\n", st.ToString().c_str());
+  if (const auto& t = hw.advance_timing(); t.calls > 0) {
+    // the backend's share of the run, CPU time of this thread (one core)
+    const double per = t.cpu_s / t.calls;
+    std::printf("backend Advance: %ld periods, CPU %.0f us mean, %.0f us max; %d-step episode %.2f s, real-time factor %.0f\n",
+                t.calls, 1e6 * per, 1e6 * t.max_cpu_s, params.termination.max_steps,
+                per * params.termination.max_steps, cfg.control_period_s / per);
+  }
   if (hw.ground_truth() != nullptr) {
     const auto q = exploration::EvaluateCloud(r.cloud, *hw.ground_truth());
     std::printf("coverage %.3f  mean dist %.2f mm  max dist %.2f mm  chamfer %.2f mm  (paper N_r %d)\n",
@@ -212,6 +224,21 @@ int main(int argc, char** argv) {
                 scene.paper_reconfigurations);
   }
   trace.Report();
+  if (trace.diag && !r.attractive_remaining.empty()) {
+    // where the unconsumed attractive sources are: inside / outside the object, and their
+    // spread in the object's frame (a field that cannot reach some of them shows it here)
+    int inside = 0;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const auto& a : r.attractive_remaining) {
+      if (scene.object.kind != hal::ObjectSpec::Kind::kMesh)
+        inside += hal::AnalyticSignedDistance(scene.object, a) < 0.0;
+      const Eigen::Vector3d o = scene.object.X_WO.inverse() * a;
+      lo = lo.cwiseMin(o);
+      hi = hi.cwiseMax(o);
+    }
+    std::printf("diag: P_a left %zu (%d inside the object; meshes: not counted), object-frame box [%.3f %.3f %.3f] .. [%.3f %.3f %.3f]\n",
+                r.attractive_remaining.size(), inside, lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+  }
   if (argc > 4) exploration::WriteCloudPcd(argv[4], r.cloud);
   return st.ok() ? 0 : 1;
 }

@@ -22,6 +22,13 @@ class DifferentialIkAdapter;
 class HardwareHandle final {
  public:
   enum class State { kUnconfigured, kInactive, kActive, kFault };
+  /// CPU time of the calling thread spent in the backend's Advance() since
+  /// Configure (for a simulation: the physics of each control period).
+  struct AdvanceTiming {
+    long calls = 0;
+    double cpu_s = 0.0;      ///< total [s]
+    double max_cpu_s = 0.0;  ///< longest single call [s]
+  };
 
   explicit HardwareHandle(LoadedBackend loaded);
   ~HardwareHandle();
@@ -42,6 +49,7 @@ class HardwareHandle final {
   Status WriteCartesian(const CartesianCommand& cmd);
   Status Advance();
   double Now() const;
+  const AdvanceTiming& advance_timing() const { return timing_; }
 
   /// Ground truth if the backend has one (simulation); never for control.
   const GroundTruthInterface* ground_truth() const;
@@ -58,6 +66,7 @@ class HardwareHandle final {
   std::shared_ptr<const HandDescription> hand_;
   std::unique_ptr<Kinematics> kinematics_;
   std::unique_ptr<DifferentialIkAdapter> ik_;
+  AdvanceTiming timing_;
 };
 
 const char* StateName(HardwareHandle::State s);
