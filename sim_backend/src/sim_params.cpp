@@ -81,6 +81,7 @@ void ParseTop(Reader& r, SimParams* p) {
   r.Get("contact_surface_layer", &p->contact_surface_layer);
   r.Get("friction", &p->friction);
   r.Get("max_contacts_per_pair", &p->max_contacts_per_pair);
+  r.Get("mesh_contact_merge", &p->mesh_contact_merge_m);
   r.Get("self_collision", &p->self_collision);
   r.Get("rcp_max_force", &p->rcp_max_force);
   r.Get("tcp_max_force", &p->tcp_max_force);
@@ -117,6 +118,7 @@ void SimParams::Validate() const {
   Range(contact_surface_layer, 0.0, 0.01, "contact_surface_layer");
   Range(friction, 0.0, 100.0, "friction");
   Range(max_contacts_per_pair, 1, 64, "max_contacts_per_pair");
+  Range(mesh_contact_merge_m, 0.0, 0.01, "mesh_contact_merge");
   Range(rcp_max_force, 0.0, 1e4, "rcp_max_force", true);
   Range(tcp_max_force, 0.0, 1e4, "tcp_max_force", true);
   Range(palm_max_torque, 0.0, 1e4, "palm_max_torque", true);

@@ -34,6 +34,11 @@ struct SimParams {
   double contact_surface_layer = 0.0005;     ///< allowed penetration [m], [0, 0.01]
   double friction = 0.6;                     ///< Coulomb coefficient mu, [0, 100]
   int max_contacts_per_pair = 3;             ///< [1, 64] (4: +5-10 % CPU on meshes)
+  /// Mesh objects: of the contacts one collider call returns, those closer
+  /// than this to one already kept are dropped [m], [0, 0.01], 0 = keep all.
+  /// Adjacent triangles report the same touch point (27 % of the receiver's
+  /// mesh contacts lay within 1 mm of another); each costs the solver 3 rows.
+  double mesh_contact_merge_m = 0.001;
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators
   double rcp_max_force = 5.0;     ///< default fingertip virtual actuator force per axis [N], (0, 1e4]

@@ -173,9 +173,11 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     int a = t1.body < 0 ? nb : t1.body, b = t2.body < 0 ? nb : t2.body;
     if (!self_allowed_[a * (nb + 1) + b]) return;
   }
-  const int n = dCollide(o1, o2, static_cast<int>(contact_buf_.size()), &contact_buf_[0].geom, sizeof(dContact));
+  int n = dCollide(o1, o2, static_cast<int>(contact_buf_.size()), &contact_buf_[0].geom, sizeof(dContact));
   const bool object = t1.kind == GeomTag::Kind::kObject || t2.kind == GeomTag::Kind::kObject;
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
+  // adjacent triangles report the same touch point: keep its first report only
+  if (object && mesh_data_ != nullptr) n = DropDuplicateContacts(n);
   for (int i = 0; i < n; ++i) {
     dContact& c = contact_buf_[i];
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
@@ -187,6 +189,21 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     dJointAttach(j, t1.body >= 0 ? bodies_[t1.body] : nullptr, t2.body >= 0 ? bodies_[t2.body] : nullptr);
     if (object && robot.body >= 0) RecordPadContact(robot.body, ToEigen(c.geom.pos));
   }
+}
+
+int SimWorld::DropDuplicateContacts(int n) {
+  const double r2 = params_.mesh_contact_merge_m * params_.mesh_contact_merge_m;
+  if (r2 <= 0.0) return n;
+  int kept = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = ToEigen(contact_buf_[i].geom.pos);
+    bool dup = false;
+    for (int k = 0; k < kept && !dup; ++k) dup = (ToEigen(contact_buf_[k].geom.pos) - p).squaredNorm() < r2;
+    if (dup) continue;
+    if (kept != i) contact_buf_[kept] = contact_buf_[i];
+    ++kept;
+  }
+  return kept;
 }
 
 void SimWorld::RecordPadContact(int body, const Eigen::Vector3d& p_W) {

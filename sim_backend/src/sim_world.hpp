@@ -110,6 +110,7 @@ class SimWorld {
   void Collide(int substep);
   static void NearCallback(void* data, dGeomID o1, dGeomID o2);
   void HandleContacts(dGeomID o1, dGeomID o2);
+  int DropDuplicateContacts(int n);  // compacts contact_buf_[0, n), returns the count kept
   void RecordPadContact(int body, const Eigen::Vector3d& p_W);
   std::string CheckBodies() const;
   hal::Status Substep(int k);

@@ -130,6 +130,33 @@ TEST(FingertipPush, SameSceneAndCommandsGiveTheSameContactsTwice) {
   EXPECT_GT(contacts, 10);
 }
 
+TEST(FingertipPush, MeshContactsAtTheSameTouchPointBecomeOneJoint) {
+  // adjacent triangles of the receiver report the same point; one joint is enough
+  const Case c = Cases()[4];
+  auto joints = [&](const std::string& options, int* touching) {
+    auto b = test::Make(test::Config(c.object, options));
+    const int rcp = test::Hand()->FindRcp("index_tip");
+    const int pad = test::Hand()->FindPad("index_pad");
+    EXPECT_TRUE(b->WriteCartesian(test::Push(rcp, {0, 0, -0.02}, 2.0)).ok());
+    int sum = 0;
+    *touching = 0;
+    for (int k = 0; k < 40; ++k) {
+      EXPECT_TRUE(b->Advance().ok());
+      sum += b->world()->num_contacts();
+      std::vector<hal::PadReading> r;
+      EXPECT_TRUE(b->ReadPads(&r).ok());
+      *touching += r[pad].in_contact;
+    }
+    return sum;
+  };
+  int touching_all = 0, touching_merged = 0;
+  const int all = joints("mesh_contact_merge: 0", &touching_all);
+  const int merged = joints("", &touching_merged);
+  EXPECT_LT(merged, all);
+  EXPECT_GT(merged, 0);
+  EXPECT_GE(touching_merged, touching_all - 2);  // the pad still senses the object as before
+}
+
 TEST(FingertipPush, SensorModelQuantisesAndDropsAsConfigured) {
   const Case c = Cases()[0];
   const int index_pad = test::Hand()->FindPad("index_pad");
