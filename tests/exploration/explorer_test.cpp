@@ -218,11 +218,12 @@ namespace {
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
 // 2500 steps with the default parameters, five start poses. Each floor is set
-// below the mean the defaults really reach (docs/RESULTS.md: 0.868 and 0.830;
+// below the mean the defaults really reach (docs/RESULTS.md: 0.917 and 0.813;
 // floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
-// object, then 0.80 and 0.71 until k_cs_perp 3), by about the standard
-// deviation of a five-pose mean (0.04-0.05), not at the goals (0.90
-// and 0.80).
+// object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
+// limits 0.10 / 0.04 m/s, which took the cylinder from 0.830 to 0.813), by
+// about the standard deviation of a five-pose mean (0.03-0.05), not at the
+// issue's goals (0.90 and 0.80).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -232,7 +233,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.82, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.87, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);

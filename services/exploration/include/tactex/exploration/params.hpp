@@ -40,8 +40,11 @@ struct VelocityParams {
   double window_spacing = 0.004;  ///< spacing of the window's grid points [m]
   bool analytic_gradient = false; ///< exact gradient instead of the window (option)
   double k_v = 0.004;             ///< eq. (2) gain [m/s per (potential/m)]
-  double v_max_rcp = 0.08;        ///< RCP speed limit [m/s] (0.06: coverage -0.03)
-  double v_max_tcp = 0.03;        ///< TCP speed limit [m/s]
+  /// RCP and TCP speed limits [m/s]. With k_cs_perp 3.0, 0.10 / 0.04 measured
+  /// a nine-scene mean of 0.822 / 0.814 on two sets of 45 runs against 0.801 /
+  /// 0.794 with 0.08 / 0.03; either raised alone gave nothing (docs/RESULTS.md).
+  double v_max_rcp = 0.10;
+  double v_max_tcp = 0.04;
   /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
   double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
