@@ -196,9 +196,12 @@ void BigResult(int domain, const char* self, bool warm) {
   waitpid(child, &status, 0);
 }
 
-void StalledSubscriber(int domain) {
-  const std::string name = "bench-stall";
-  tdds::ExplorationService service(Config(domain, name, "time_scale: 0"));
+// interval_ms: the service's progress_min_interval_ms (0: progress every step)
+void StalledSubscriber(int domain, double interval_ms) {
+  const std::string name = "bench-stall-" + std::to_string(static_cast<int>(interval_ms * 1000));
+  tdds::ServiceConfig cfg = Config(domain, name, "time_scale: 0");
+  cfg.progress_min_interval_ms = interval_ms;
+  tdds::ExplorationService service(cfg);
   service.Start();
   tdds::ExplorationClient client({domain, name, "", ""});
   client.WaitForService(20s);
@@ -209,30 +212,38 @@ void StalledSubscriber(int domain) {
   run();  // warm-up
   const tdds::GoalResult free_run = run();
   // the loop writes progress itself: one more progress reader (not stalled)
-  // costs it one more send per step, separately from any stall
+  // costs it one more send per written sample, separately from any stall
   tdds::detail::Participant extra(domain, tdds::DefaultQosProfileFile(), "extra");
   extra.Reader<msg::ProgressPubSubType>(tdds::detail::TopicName(name, "progress"), "progress_reader", nullptr);
   std::this_thread::sleep_for(1s);
   const tdds::GoalResult extra_run = run();
-  tdds::detail::Participant stalled(domain, tdds::DefaultQosProfileFile(), "stalled");
-  auto stall = [](fdds::DataReaderQos& q) {
-    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    q.resource_limits().max_samples = 1;
-    q.resource_limits().max_instances = 1;
-    q.resource_limits().max_samples_per_instance = 1;
-  };
-  using tdds::detail::TopicName;
-  stalled.Reader<msg::CloudChunkPubSubType>(TopicName(name, "cloud"), "cloud_reader", nullptr, stall);
-  stalled.Reader<msg::ProgressPubSubType>(TopicName(name, "progress"), "progress_reader", nullptr, stall);
-  stalled.Reader<msg::ReconfigurationEventPubSubType>(TopicName(name, "events"), "event_reader", nullptr, stall);
-  stalled.Reader<msg::GoalStatusPubSubType>(TopicName(name, "status"), "status_reader", nullptr, stall);
-  stalled.Reader<msg::ResultPubSubType>(TopicName(name, "result"), "result_reader", nullptr, stall);
+  tdds::GoalResult stalled_run;
+  {
+    tdds::detail::Participant stalled(domain, tdds::DefaultQosProfileFile(), "stalled");
+    auto stall = [](fdds::DataReaderQos& q) {
+      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      q.resource_limits().max_samples = 1;
+      q.resource_limits().max_instances = 1;
+      q.resource_limits().max_samples_per_instance = 1;
+    };
+    using tdds::detail::TopicName;
+    stalled.Reader<msg::CloudChunkPubSubType>(TopicName(name, "cloud"), "cloud_reader", nullptr, stall);
+    stalled.Reader<msg::ProgressPubSubType>(TopicName(name, "progress"), "progress_reader", nullptr, stall);
+    stalled.Reader<msg::ReconfigurationEventPubSubType>(TopicName(name, "events"), "event_reader", nullptr, stall);
+    stalled.Reader<msg::GoalStatusPubSubType>(TopicName(name, "status"), "status_reader", nullptr, stall);
+    stalled.Reader<msg::ResultPubSubType>(TopicName(name, "result"), "result_reader", nullptr, stall);
+    std::this_thread::sleep_for(1s);
+    stalled_run = run();
+  }
+  // control: the same goal again once the stalled readers are gone
   std::this_thread::sleep_for(1s);
-  const tdds::GoalResult stalled_run = run();
-  std::printf("control-loop step (stub, unpaced, %d steps): free %.1f us mean, one more progress reader %.1f us,"
-              " plus a stalled subscriber on every topic %.1f us mean (goal wall time %.3f / %.3f / %.3f s)\n",
-              free_run.steps, free_run.loop_step_mean_us, extra_run.loop_step_mean_us, stalled_run.loop_step_mean_us,
-              free_run.wall_time_s, extra_run.wall_time_s, stalled_run.wall_time_s);
+  const tdds::GoalResult after_run = run();
+  std::printf("control-loop step (stub, unpaced, %d steps, progress_min_interval_ms %g), mean: free %.1f us,"
+              " one more progress reader %.1f us, plus a stalled subscriber on every topic %.1f us,"
+              " stalled subscribers gone again %.1f us (goal wall time %.3f / %.3f / %.3f / %.3f s)\n",
+              free_run.steps, interval_ms, free_run.loop_step_mean_us, extra_run.loop_step_mean_us,
+              stalled_run.loop_step_mean_us, after_run.loop_step_mean_us, free_run.wall_time_s,
+              extra_run.wall_time_s, stalled_run.wall_time_s, after_run.wall_time_s);
 }
 
 }  // namespace
@@ -255,6 +266,9 @@ int main(int argc, char** argv) {
   if (want("latency")) ProgressLatency(domain);
   if (want("result")) BigResult(domain, argv[0], true);
   if (argc >= 2 && want("result-cold")) BigResult(domain, argv[0], false);
-  if (want("stall")) StalledSubscriber(domain);
+  if (want("stall")) {
+    StalledSubscriber(domain, 0.0);  // every step on the wire (before progress_min_interval_ms)
+    StalledSubscriber(domain, tdds::ServiceConfig{}.progress_min_interval_ms);
+  }
   return 0;
 }
