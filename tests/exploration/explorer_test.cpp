@@ -218,12 +218,12 @@ namespace {
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
 // 2500 steps with the default parameters, five start poses. Each floor is set
-// below the mean the defaults really reach (docs/RESULTS.md: 0.917 and 0.813;
+// below the mean the defaults really reach (docs/RESULTS.md: 0.914 and 0.843;
 // floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
 // object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
-// limits 0.10 / 0.04 m/s, which took the cylinder from 0.830 to 0.813), by
-// about the standard deviation of a five-pose mean (0.03-0.05), not at the
-// issue's goals (0.90 and 0.80).
+// limits 0.10 / 0.04 m/s and the grid refinement), by about the standard
+// deviation of a five-pose mean (0.03-0.05), not at the goals (0.90
+// and 0.80).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -241,7 +241,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Cylinder() {
-  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.78, 13};
+  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.80, 13};
   c.object.kind = hal::ObjectSpec::Kind::kCylinder;
   c.object.radius = 0.03;
   c.object.length = 0.09;

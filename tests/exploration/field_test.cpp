@@ -156,6 +156,58 @@ TEST(SourceField, ContactsOutsideTheExplorationSpaceAreIgnored) {
   EXPECT_EQ(f.repulsive().num_raw(), 1u);
 }
 
+TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
+  FieldParams p;
+  p.refine_after_stall_steps = 100;
+  const ObjectEstimate box = Box(0.1, 0.1, 0.1);
+  SourceField f(p, box);
+  const std::vector<Eigen::Vector3d> centres = MakeGridCellCentres(box, p.grid_spacing);
+  ASSERT_EQ(centres.size(), 125u);  // 6 grid points per axis: 5 cells
+  for (const auto& c : centres) EXPECT_TRUE(f.space().Contains(c, 1e-9));
+  // a felt patch of the plane z = -0.016: of the cell centres' layers (z = -0.04 .. 0.04 in
+  // steps of 0.02) the one at -0.02 lies on it (4 mm), the one at 0 16 mm above it
+  std::vector<ContactPoint> felt;
+  for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.004)
+    for (double y = -0.03; y <= 0.03 + 1e-9; y += 0.004) {
+      ContactPoint c;
+      c.p_W = Eigen::Vector3d(x, y, -0.016);
+      ASSERT_TRUE(f.AddContact(c.p_W));
+      felt.push_back(c);
+    }
+  const Eigen::Vector3d tip(0.0, 0.0, 0.002);  // a fingertip at the centre (0, 0, 0): not added
+  const int before = static_cast<int>(f.attractive().size());
+  const int added = f.Refine({tip}, felt);
+  EXPECT_GT(added, 0);
+  EXPECT_EQ(static_cast<int>(f.attractive().size()), before + added);
+  for (std::size_t i = before; i < f.attractive().size(); ++i) {
+    const Eigen::Vector3d a = f.attractive().At(i);
+    double d = 1.0;
+    for (const auto& c : felt) d = std::min(d, (c.p_W - a).norm());
+    EXPECT_GE(d, p.refine_near_min);
+    EXPECT_LE(d, p.refine_near_max);
+    EXPECT_GE((a - tip).norm(), p.d_min);
+  }
+  auto added_at = [&](const Eigen::Vector3d& c) {
+    for (std::size_t i = before; i < f.attractive().size(); ++i)
+      if ((f.attractive().At(i) - c).norm() < 1e-9) return true;
+    return false;
+  };
+  EXPECT_TRUE(added_at({0.02, 0.02, 0.0})) << "16 mm above the felt patch";
+  EXPECT_FALSE(added_at({0.0, 0.0, 0.0})) << "a fingertip is there";
+  EXPECT_FALSE(added_at({0.0, 0.0, -0.02})) << "on the felt patch (4 mm)";
+  EXPECT_FALSE(added_at({0.0, 0.0, 0.04})) << "far from anything felt";
+  EXPECT_EQ(f.Refine({}, felt), 0) << "refines once";
+}
+
+TEST(SourceField, RefinementParametersAreValidated) {
+  FieldParams p;
+  p.refine_near_min = 0.03;  // above refine_near_max
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+  p = FieldParams{};
+  p.refine_after_stall_steps = -1;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
 TEST(RepulsiveClusters, CountBoundedByAreaAndWeightsSumToContacts) {
   RepulsiveClusters c(0.01);
   std::mt19937 rng(3);

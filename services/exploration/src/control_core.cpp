@@ -33,11 +33,24 @@ void ControlCore::Update(const ControlInput& in, ControlOutput* out) {
   AddContacts(in, out);
   // IV.B: an attractive source is explored once a fingertip is within d_min
   for (const FingerInput& f : in.fingers) out->deleted_attractive += field_.DeleteAttractiveNear(f.p_W);
+  MaybeRefine(in, out);
   const std::vector<SourceGroup> groups =
       in.reconfiguring ? field_.ReconfigurationGroups() : field_.ExplorationGroups();
   FingerVelocities(in, groups, out);
   TcpAndPalm(in, groups, out);
   cloud_.insert(cloud_.end(), out->new_contacts.begin(), out->new_contacts.end());
+}
+
+void ControlCore::MaybeRefine(const ControlInput& in, ControlOutput* out) {
+  out->added_attractive = 0;
+  const int after = params_.field.refine_after_stall_steps;
+  if (after <= 0 || field_.refined()) return;
+  if (out->deleted_attractive > 0 || last_deletion_step_ < 0) last_deletion_step_ = in.step;
+  if (in.reconfiguring || in.step - last_deletion_step_ < after) return;
+  std::vector<Eigen::Vector3d> tips;
+  tips.reserve(in.fingers.size());
+  for (const FingerInput& f : in.fingers) tips.push_back(f.p_W);
+  out->added_attractive = field_.Refine(tips, cloud_);
 }
 
 void ControlCore::AddContacts(const ControlInput& in, ControlOutput* out) {

@@ -31,6 +31,11 @@ void FieldParams::Validate() const {
   Positive("field.d_min", d_min);
   Check(cluster_cell >= 1e-4 && cluster_cell <= 0.1, "field.cluster_cell", cluster_cell,
         "in [1e-4, 0.1] m");
+  Check(refine_after_stall_steps >= 0 && refine_after_stall_steps <= 1000000, "field.refine_after_stall_steps",
+        refine_after_stall_steps, "in [0, 1e6] (0 = off)");
+  Check(refine_near_min >= 0.0 && refine_near_min < refine_near_max, "field.refine_near_min", refine_near_min,
+        "in [0, field.refine_near_max) m");
+  Check(refine_near_max > 0.0 && refine_near_max <= 0.1, "field.refine_near_max", refine_near_max, "in (0, 0.1] m");
 }
 
 void VelocityParams::Validate() const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace tactex::exploration {
@@ -102,6 +103,25 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
   return grid;
 }
 
+std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing) {
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::lround(est.extents[a] / spacing)));
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
+  X_WB.translation() = est.center_W;
+  // grid axis a has n[a] + 1 points, so n[a] cells (an axis of one point: its centre)
+  const auto coord = [&](int a, int i) {
+    const int points = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
+    return points == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points - 1);
+  };
+  std::vector<Eigen::Vector3d> c;
+  c.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k) c.push_back(X_WB * Eigen::Vector3d(coord(0, i), coord(1, j), coord(2, k)));
+  return c;
+}
+
 // ---------------------------------------------------------------- field
 
 SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
@@ -115,6 +135,29 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
   for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing))
     attractive_.Push(p, 1.0);
   attractive_initial_ = static_cast<int>(attractive_.size());
+  if (params_.refine_after_stall_steps > 0) cell_centres_ = MakeGridCellCentres(est, params_.grid_spacing);
+}
+
+int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts) {
+  if (refined_) return 0;
+  refined_ = true;
+  const double lo2 = params_.refine_near_min * params_.refine_near_min;
+  const double hi2 = params_.refine_near_max * params_.refine_near_max;
+  const double dmin2 = params_.d_min * params_.d_min;
+  int added = 0;
+  for (const Eigen::Vector3d& c : cell_centres_) {
+    // near the surface felt so far, but not on a spot already touched
+    double nearest2 = std::numeric_limits<double>::infinity();
+    for (const ContactPoint& k : contacts) nearest2 = std::min(nearest2, (k.p_W - c).squaredNorm());
+    if (nearest2 < lo2 || nearest2 > hi2) continue;
+    bool free = true;
+    for (const Eigen::Vector3d& f : fingertips_W) free = free && (f - c).squaredNorm() >= dmin2;
+    if (!free) continue;
+    attractive_.Push(c, 1.0);
+    ++added;
+  }
+  cell_centres_.clear();
+  return added;
 }
 
 bool SourceField::AddContact(const Eigen::Vector3d& p_W) {

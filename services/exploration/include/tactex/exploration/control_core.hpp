@@ -45,6 +45,7 @@ struct ControlOutput {
   Eigen::Vector3d palm_target_W = Eigen::Vector3d::UnitZ();  ///< unit palm normal target
   std::vector<ContactPoint> new_contacts;  ///< contacts added this step
   int deleted_attractive = 0;
+  int added_attractive = 0;  ///< by the grid refinement this step
 };
 
 /// The backend-free heart of one control step (paper IV.B-IV.F): source
@@ -67,6 +68,7 @@ class ControlCore {
 
  private:
   void AddContacts(const ControlInput& in, ControlOutput* out);
+  void MaybeRefine(const ControlInput& in, ControlOutput* out);
   void FingerVelocities(const ControlInput& in, const std::vector<SourceGroup>& groups,
                         ControlOutput* out);
   NormalEstimate ContactNormal(int pad, int step, const Eigen::Vector3d& p_c,
@@ -77,6 +79,7 @@ class ControlCore {
   ExplorationParams params_;
   SourceField field_;
   std::vector<ContactPoint> cloud_;
+  int last_deletion_step_ = -1;  ///< step an attractive source was last consumed
   struct CachedNormal {
     int pad = -1;
     int step = 0;

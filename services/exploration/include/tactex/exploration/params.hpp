@@ -31,6 +31,19 @@ struct FieldParams {
   double d_min = 0.012;
   /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
+  /// Grid refinement (not in the paper; 0 = off, the paper's field): once no
+  /// attractive source has been consumed for this many steps, the centres of
+  /// the grid's cells whose nearest contact lies in [refine_near_min,
+  /// refine_near_max] and that no fingertip is within d_min of become
+  /// attractive sources, once per run. Late in a run the grid's reachable
+  /// sources are consumed (on the receiver at 45 deg all but 2 of 324) while
+  /// the surface between them is not covered. 100 / 75 / 150 / 300 steps:
+  /// nine-scene mean 0.849 / 0.847 / 0.842 / 0.838 on one set of 45 runs
+  /// (0.858 / 0.840 / 0.846 on the second) against 0.813 / 0.820 without
+  /// (docs/RESULTS.md).
+  int refine_after_stall_steps = 100;
+  double refine_near_min = 0.005;  ///< [m]
+  double refine_near_max = 0.020;  ///< [m], <= contact.normal_radius
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
 

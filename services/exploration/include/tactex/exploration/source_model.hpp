@@ -52,6 +52,9 @@ struct ExplorationSpace {
 /// The attractive grid over the box: per axis round(e / spacing) + 1 points
 /// spanning it (one at the centre for an extent below spacing / 2).
 std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing);
+/// The centres of that grid's cells (per axis the midpoints of neighbouring
+/// grid points; the centre for an axis with one point).
+std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing);
 
 /// State of the dynamic potential field (paper IV.B): P_a and clustered P_r.
 class SourceField {
@@ -68,6 +71,12 @@ class SourceField {
   bool AddContact(const Eigen::Vector3d& p_W);
   /// Deletes every attractive source closer than d_min to p; returns how many.
   int DeleteAttractiveNear(const Eigen::Vector3d& p_W);
+  /// Grid refinement (FieldParams::refine_*): adds the cell centres whose
+  /// nearest raw contact lies in [refine_near_min, refine_near_max] and that
+  /// are d_min or farther from every fingertip; returns how many. Once: later
+  /// calls add nothing. O(centres x contacts), run once per exploration.
+  int Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts);
+  bool refined() const { return refined_; }
 
   /// Groups for eq. (1) in exploration: P_a with c_a, P_r with c_r.
   std::vector<SourceGroup> ExplorationGroups() const;
@@ -85,6 +94,8 @@ class SourceField {
   PointSet attractive_;
   RepulsiveClusters repulsive_;
   int attractive_initial_ = 0;
+  std::vector<Eigen::Vector3d> cell_centres_;
+  bool refined_ = false;
 };
 
 }  // namespace tactex::exploration
