@@ -159,6 +159,7 @@ TEST(SourceField, ContactsOutsideTheExplorationSpaceAreIgnored) {
 TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   FieldParams p;
   p.refine_after_stall_steps = 100;
+  p.refine_rounds = 1;
   const ObjectEstimate box = Box(0.1, 0.1, 0.1);
   SourceField f(p, box);
   const std::vector<Eigen::Vector3d> centres = MakeGridCellCentres(box, p.grid_spacing);
@@ -197,6 +198,47 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   EXPECT_FALSE(added_at({0.0, 0.0, -0.02})) << "on the felt patch (4 mm)";
   EXPECT_FALSE(added_at({0.0, 0.0, 0.04})) << "far from anything felt";
   EXPECT_EQ(f.Refine({}, felt), 0) << "refines once";
+}
+
+TEST(SourceField, FurtherRefinementRoundsAddWhatTheGrownSurfaceQualifies) {
+  FieldParams p;
+  p.refine_after_stall_steps = 100;
+  p.refine_rounds = 2;
+  SourceField f(p, Box(0.1, 0.1, 0.1));
+  auto patch = [&](double z) {
+    std::vector<ContactPoint> felt;
+    for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.004) {
+      ContactPoint c;
+      c.p_W = Eigen::Vector3d(x, 0.0, z);
+      EXPECT_TRUE(f.AddContact(c.p_W));
+      felt.push_back(c);
+    }
+    return felt;
+  };
+  std::vector<ContactPoint> felt = patch(-0.016);
+  const int first = f.Refine({}, felt);  // round 1: the centres 16 mm above (z = 0) and beside it
+  EXPECT_GT(first, 0);
+  EXPECT_FALSE(f.refined());
+  const std::vector<ContactPoint> more = patch(0.036);  // the surface felt so far grows upward
+  felt.insert(felt.end(), more.begin(), more.end());
+  const int before = static_cast<int>(f.attractive().size());
+  const int second = f.Refine({}, felt);  // round 2: now centres at z = 0.02 / 0.04 qualify too
+  EXPECT_GT(second, 0);
+  for (std::size_t i = before; i < f.attractive().size(); ++i)
+    EXPECT_GT(f.attractive().At(i).z(), 0.01) << "z = 0 and below were added in round 1 already";
+  EXPECT_TRUE(f.refined());
+  EXPECT_EQ(f.Refine({}, felt), 0) << "two rounds only";
+}
+
+TEST(SourceField, NoveltyWeightedMeanLeansToTheLeastExploredSources) {
+  // a long box: the sources along its axis; one end felt all over, the other not at all
+  ObjectEstimate e = Box(0.02, 0.02, 0.16);
+  FieldParams p;
+  SourceField f(p, e);
+  for (double z = 0.02; z <= 0.08 + 1e-9; z += 0.004)
+    for (double x : {-0.01, 0.01}) ASSERT_TRUE(f.AddContact({x, 0.012, z}));
+  EXPECT_NEAR(f.AttractiveMean().z(), 0.0, 1e-6) << "the plain mean: the centre";
+  EXPECT_LT(f.AttractiveMeanByNovelty(0.025).z(), -0.01) << "toward the unfelt end";
 }
 
 TEST(SourceField, RefinementParametersAreValidated) {

@@ -51,6 +51,7 @@ void ControlCore::MaybeRefine(const ControlInput& in, ControlOutput* out) {
   tips.reserve(in.fingers.size());
   for (const FingerInput& f : in.fingers) tips.push_back(f.p_W);
   out->added_attractive = field_.Refine(tips, cloud_);
+  last_deletion_step_ = in.step;  // the next round waits for the next stall
 }
 
 void ControlCore::AddContacts(const ControlInput& in, ControlOutput* out) {
@@ -145,7 +146,9 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
   } else {
     // IV.E: TCP in P_r' plus one attractive source at the mean of P_a
     PointSet goal;
-    Eigen::Vector3d target = field_.AttractiveMean();
+    Eigen::Vector3d target = params_.deadlock.tcp_goal_novelty_weighted
+                                 ? field_.AttractiveMeanByNovelty(params_.contact.normal_radius)
+                                 : field_.AttractiveMean();
     if (params_.deadlock.tcp_goal_around_object) {
       // toward the side of the remaining sources, at the TCP's present
       // distance from the estimated centre

@@ -33,6 +33,7 @@ void FieldParams::Validate() const {
         "in [1e-4, 0.1] m");
   Check(refine_after_stall_steps >= 0 && refine_after_stall_steps <= 1000000, "field.refine_after_stall_steps",
         refine_after_stall_steps, "in [0, 1e6] (0 = off)");
+  Check(refine_rounds >= 1 && refine_rounds <= 100, "field.refine_rounds", refine_rounds, "in [1, 100]");
   Check(refine_near_min >= 0.0 && refine_near_min < refine_near_max, "field.refine_near_min", refine_near_min,
         "in [0, field.refine_near_max) m");
   Check(refine_near_max > 0.0 && refine_near_max <= 0.1, "field.refine_near_max", refine_near_max, "in (0, 0.1] m");

@@ -139,24 +139,27 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
 }
 
 int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts) {
-  if (refined_) return 0;
-  refined_ = true;
+  if (refined()) return 0;
+  ++rounds_;
   const double lo2 = params_.refine_near_min * params_.refine_near_min;
   const double hi2 = params_.refine_near_max * params_.refine_near_max;
   const double dmin2 = params_.d_min * params_.d_min;
   int added = 0;
+  std::vector<Eigen::Vector3d> left;
   for (const Eigen::Vector3d& c : cell_centres_) {
     // near the surface felt so far, but not on a spot already touched
     double nearest2 = std::numeric_limits<double>::infinity();
     for (const ContactPoint& k : contacts) nearest2 = std::min(nearest2, (k.p_W - c).squaredNorm());
-    if (nearest2 < lo2 || nearest2 > hi2) continue;
     bool free = true;
     for (const Eigen::Vector3d& f : fingertips_W) free = free && (f - c).squaredNorm() >= dmin2;
-    if (!free) continue;
+    if (nearest2 < lo2 || nearest2 > hi2 || !free) {
+      left.push_back(c);
+      continue;
+    }
     attractive_.Push(c, 1.0);
     ++added;
   }
-  cell_centres_.clear();
+  cell_centres_ = std::move(left);
   return added;
 }
 
@@ -200,6 +203,20 @@ Eigen::Vector3d SourceField::AttractiveMean() const {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < attractive_.size(); ++i) s += attractive_.At(i);
   return s / static_cast<double>(attractive_.size());
+}
+
+Eigen::Vector3d SourceField::AttractiveMeanByNovelty(double cap) const {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  double w_sum = 0.0;
+  for (std::size_t i = 0; i < attractive_.size(); ++i) {
+    const Eigen::Vector3d a = attractive_.At(i);
+    const std::vector<Eigen::Vector3d> near = repulsive_.Within(a, cap, 1);
+    const double w = near.empty() ? cap : (near[0] - a).norm();
+    s += w * a;
+    w_sum += w;
+  }
+  if (w_sum <= 0.0) return AttractiveMean();
+  return s / w_sum;
 }
 
 bool SourceField::AttractiveMeanWithin(const Eigen::Vector3d& p_W, double d,

@@ -42,6 +42,10 @@ struct FieldParams {
   /// (0.858 / 0.840 / 0.846 on the second) against 0.813 / 0.820 without
   /// (docs/RESULTS.md).
   int refine_after_stall_steps = 100;
+  /// Refinement rounds: each further stall adds the cell centres that
+  /// qualify by then (the felt surface has grown) and were not added before.
+  /// 2 / 4 rounds: 0.854 / 0.855 and 0.866 / 0.866 on the two sets (1: 0.849 / 0.858).
+  int refine_rounds = 2;
   double refine_near_min = 0.005;  ///< [m]
   double refine_near_max = 0.020;  ///< [m], <= contact.normal_radius
   void Validate() const;  ///< throws std::invalid_argument naming the field
@@ -123,6 +127,13 @@ struct DeadlockParams {
   /// remaining sources are the ones inside the object, and the literal goal
   /// pulls the palm onto the object, where it stays (docs/RESULTS.md).
   bool tcp_goal_around_object = true;
+  /// Small reconfiguration: the remaining attractive sources enter that mean
+  /// weighted by their distance to the nearest contact cluster (capped at
+  /// contact.normal_radius), so the least explored region pulls the TCP most
+  /// (true), or all alike (false, the paper). On a long object whose
+  /// remaining sources lie inside it, end to end, their plain mean is its
+  /// centre and the TCP stays where it is.
+  bool tcp_goal_novelty_weighted = false;
   void Validate() const;
 };
 

@@ -73,10 +73,11 @@ class SourceField {
   int DeleteAttractiveNear(const Eigen::Vector3d& p_W);
   /// Grid refinement (FieldParams::refine_*): adds the cell centres whose
   /// nearest raw contact lies in [refine_near_min, refine_near_max] and that
-  /// are d_min or farther from every fingertip; returns how many. Once: later
-  /// calls add nothing. O(centres x contacts), run once per exploration.
+  /// are d_min or farther from every fingertip; returns how many. Each call is
+  /// one of refine_rounds rounds (a centre is added at most once); later calls
+  /// add nothing. O(centres x contacts) per round.
   int Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts);
-  bool refined() const { return refined_; }
+  bool refined() const { return rounds_ >= params_.refine_rounds; }
 
   /// Groups for eq. (1) in exploration: P_a with c_a, P_r with c_r.
   std::vector<SourceGroup> ExplorationGroups() const;
@@ -84,6 +85,9 @@ class SourceField {
   std::vector<SourceGroup> ReconfigurationGroups() const;
   /// Mean of the remaining attractive sources (the box centre if none).
   Eigen::Vector3d AttractiveMean() const;
+  /// Their mean weighted by each one's distance to the nearest contact
+  /// cluster, capped at cap (the box centre if none).
+  Eigen::Vector3d AttractiveMeanByNovelty(double cap) const;
   /// Centre of mass of the attractive sources within d of p; false if none.
   bool AttractiveMeanWithin(const Eigen::Vector3d& p_W, double d, Eigen::Vector3d* out) const;
   std::vector<Eigen::Vector3d> AttractivePoints() const;
@@ -94,8 +98,8 @@ class SourceField {
   PointSet attractive_;
   RepulsiveClusters repulsive_;
   int attractive_initial_ = 0;
-  std::vector<Eigen::Vector3d> cell_centres_;
-  bool refined_ = false;
+  std::vector<Eigen::Vector3d> cell_centres_;  ///< not added yet
+  int rounds_ = 0;
 };
 
 }  // namespace tactex::exploration
