@@ -106,12 +106,22 @@ def plot_progress(outdir, prog, report):
     ax.plot(steps, contacts, color="tab:blue", label="contacts")
     ax.set_xlabel("step")
     ax.set_ylabel("contacts", color="tab:blue")
-    if remaining is not None:
-        initial = report.get("attractive_initial", remaining[0] if len(remaining) else 0)
+    if remaining is not None and len(remaining):
+        initial = report.get("attractive_initial", remaining[0])
+        # visited = every source consumed so far; the grid refinement adds
+        # sources (|P_a| rises), marked by a dotted line, so count decreases only
+        drops = np.maximum(-np.diff(np.concatenate(([initial], remaining))), 0)
+        visited = np.cumsum(drops)
         ax2 = ax.twinx()
-        ax2.plot(steps, initial - remaining, color="tab:red", label="visited attractive sources")
+        ax2.plot(steps, visited, color="tab:red", label="visited attractive sources")
+        rises = np.nonzero(np.diff(remaining) > 0)[0]
+        for i, k in enumerate(rises):
+            ax2.axvline(steps[k + 1], color="tab:red", linestyle=":", linewidth=1,
+                        label="grid refined" if i == 0 else None)
+        if len(rises):
+            ax2.legend(loc="lower right", fontsize=8)
         ax2.set_ylabel("visited attractive sources", color="tab:red")
-        ax2.set_ylim(0, max(initial, 1))
+        ax2.set_ylim(0, max(float(visited[-1]), initial, 1))
     ax.set_title("Exploration progress: %s" % report.get("scene", os.path.basename(outdir)))
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "progress.png"), dpi=110)
