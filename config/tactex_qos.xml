@@ -77,11 +77,14 @@
       </qos>
     </data_reader>
 
-    <!-- status: one instance per goal, the latest kept for late joiners.
-         KEEP_LAST never blocks write(). max_instances from config. -->
+    <!-- status: one instance per goal, its states kept for late joiners.
+         Depth 4 = every state one goal can pass (ACCEPTED, EXECUTING, CANCELING,
+         the end), so a live client sees each transition even when two are
+         written back to back (depth 1 let CANCELED replace an undelivered
+         CANCELING). KEEP_LAST never blocks write(). max_instances from config. -->
     <data_writer profile_name="status_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -121,9 +121,14 @@ TEST(Protocol, CancelMidRunEndsCanceledWithPartialCloud) {
   EXPECT_EQ(res->state, GoalState::kCanceled);
   EXPECT_LT(res->steps, 3000);
   EXPECT_FALSE(res->cloud.empty());
+  // the client wakes WaitForEnd before it runs the status callback
+  EXPECT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return !rec.states[id].empty() && IsTerminal(rec.states[id].back());
+  }));
   std::lock_guard<std::mutex> l(rec.m);
   const auto& s = rec.states[id];
-  EXPECT_NE(std::find(s.begin(), s.end(), GoalState::kCanceling), s.end());
+  EXPECT_NE(std::find(s.begin(), s.end(), GoalState::kCanceling), s.end()) << "every transition is delivered";
   EXPECT_EQ(s.back(), GoalState::kCanceled);
 }
 

@@ -169,7 +169,7 @@ void ExplorationService::Impl::CreateEndpoints() {
     q.resource_limits().max_samples_per_instance = depth;
     q.resource_limits().max_samples = keep * depth;
   };
-  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", keyed);
+  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", deep);
   result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyed);
   progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer", deep);
   cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer", deep);
