@@ -241,6 +241,25 @@ TEST(SourceField, NoveltyWeightedMeanLeansToTheLeastExploredSources) {
   EXPECT_LT(f.AttractiveMeanByNovelty(0.025).z(), -0.01) << "toward the unfelt end";
 }
 
+TEST(SourceField, RefinedSourcesAreConsumedWithinTheirOwnRadius) {
+  FieldParams p;
+  p.refine_after_stall_steps = 100;
+  p.refine_d_min = 0.008;
+  SourceField f(p, Box(0.1, 0.1, 0.1));
+  std::vector<ContactPoint> felt(1);
+  felt[0].p_W = Eigen::Vector3d(0.0, 0.0, -0.016);  // the centre (0, 0, 0) lies 16 mm above it
+  ASSERT_TRUE(f.AddContact(felt[0].p_W));
+  const std::size_t before = f.attractive().size();
+  ASSERT_GT(f.Refine({}, felt), 0);
+  const std::size_t after = f.attractive().size();
+  // 10 mm from the centre: inside d_min (12 mm) but outside refine_d_min (8 mm)
+  f.DeleteAttractiveNear({0.0, 0.010, 0.0});
+  EXPECT_EQ(f.attractive().size(), after) << "10 mm: outside the refined source's 8 mm (and no grid source within 12 mm)";
+  f.DeleteAttractiveNear({0.0, 0.006, 0.0});
+  EXPECT_EQ(f.attractive().size(), after - 1) << "6 mm: the refined centre is consumed";
+  EXPECT_GE(f.attractive().size(), before);
+}
+
 TEST(SourceField, RefinementParametersAreValidated) {
   FieldParams p;
   p.refine_near_min = 0.03;  // above refine_near_max

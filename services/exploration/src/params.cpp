@@ -36,6 +36,8 @@ void FieldParams::Validate() const {
   Check(refine_rounds >= 1 && refine_rounds <= 100, "field.refine_rounds", refine_rounds, "in [1, 100]");
   Check(refine_near_min >= 0.0 && refine_near_min < refine_near_max, "field.refine_near_min", refine_near_min,
         "in [0, field.refine_near_max) m");
+  Check(std::isfinite(refine_d_min) && refine_d_min <= 0.1, "field.refine_d_min", refine_d_min,
+        "<= 0.1 m (<= 0: d_min)");
   Check(refine_near_max > 0.0 && refine_near_max <= 0.1, "field.refine_near_max", refine_near_max, "in (0, 0.1] m");
 }
 

@@ -132,8 +132,10 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
   space_.X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
   space_.X_WB.translation() = est.center_W;
   space_.half_extents = 0.5 * est.extents;
-  for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing))
+  for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing)) {
     attractive_.Push(p, 1.0);
+    delete_r2_.push_back(params_.d_min * params_.d_min);
+  }
   attractive_initial_ = static_cast<int>(attractive_.size());
   if (params_.refine_after_stall_steps > 0) cell_centres_ = MakeGridCellCentres(est, params_.grid_spacing);
 }
@@ -157,6 +159,8 @@ int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const 
       continue;
     }
     attractive_.Push(c, 1.0);
+    const double r = params_.refine_d_min > 0.0 ? params_.refine_d_min : params_.d_min;
+    delete_r2_.push_back(r * r);
     ++added;
   }
   cell_centres_ = std::move(left);
@@ -170,11 +174,12 @@ bool SourceField::AddContact(const Eigen::Vector3d& p_W) {
 }
 
 int SourceField::DeleteAttractiveNear(const Eigen::Vector3d& p_W) {
-  const double d2 = params_.d_min * params_.d_min;
   int deleted = 0;
   for (std::size_t i = 0; i < attractive_.size();) {
-    if ((attractive_.At(i) - p_W).squaredNorm() < d2) {
+    if ((attractive_.At(i) - p_W).squaredNorm() < delete_r2_[i]) {
       attractive_.SwapRemove(i);
+      delete_r2_[i] = delete_r2_.back();
+      delete_r2_.pop_back();
       ++deleted;
     } else {
       ++i;

@@ -48,6 +48,11 @@ struct FieldParams {
   int refine_rounds = 2;
   double refine_near_min = 0.005;  ///< [m]
   double refine_near_max = 0.020;  ///< [m], <= contact.normal_radius
+  /// A refined source is consumed when a fingertip comes this close [m]
+  /// (d_min for the grid's own). Below d_min, a fingertip hovering over the
+  /// felt surface does not consume the refined sources next to it without
+  /// touching; <= 0: d_min.
+  double refine_d_min = 0.0;
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
 

@@ -98,6 +98,7 @@ class SourceField {
   PointSet attractive_;
   RepulsiveClusters repulsive_;
   int attractive_initial_ = 0;
+  std::vector<double> delete_r2_;  ///< per attractive source: squared consumption radius
   std::vector<Eigen::Vector3d> cell_centres_;  ///< not added yet
   int rounds_ = 0;
 };
