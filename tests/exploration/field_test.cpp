@@ -190,9 +190,16 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   }
   auto added_at = [&](const Eigen::Vector3d& c) {
     for (std::size_t i = before; i < f.attractive().size(); ++i)
-      if ((f.attractive().At(i) - c).norm() < 1e-9) return true;
+      if ((f.attractive().At(i) - c).norm() < 1e-6) return true;  // stored as float
     return false;
   };
+  // complete: every centre that qualifies by brute force was added (the voxel lookup misses none)
+  for (const auto& c : centres) {
+    double d = 1.0;
+    for (const auto& k : felt) d = std::min(d, (k.p_W - c).norm());
+    const bool qualifies = d >= p.refine_near_min && d <= p.refine_near_max && (c - tip).norm() >= p.d_min;
+    EXPECT_EQ(added_at(c), qualifies) << c.transpose() << " nearest contact " << d;
+  }
   EXPECT_TRUE(added_at({0.02, 0.02, 0.0})) << "16 mm above the felt patch";
   EXPECT_FALSE(added_at({0.0, 0.0, 0.0})) << "a fingertip is there";
   EXPECT_FALSE(added_at({0.0, 0.0, -0.02})) << "on the felt patch (4 mm)";

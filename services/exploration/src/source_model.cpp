@@ -104,15 +104,18 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
 }
 
 std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing) {
-  int n[3];
-  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::lround(est.extents[a] / spacing)));
+  // the grid's axis a has points[a] points (MakeAttractiveGrid), so points[a] - 1
+  // cells; an axis of one point keeps that point
+  int points[3], n[3];
+  for (int a = 0; a < 3; ++a) {
+    points[a] = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
+    n[a] = std::max(1, points[a] - 1);
+  }
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
   X_WB.translation() = est.center_W;
-  // grid axis a has n[a] + 1 points, so n[a] cells (an axis of one point: its centre)
   const auto coord = [&](int a, int i) {
-    const int points = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
-    return points == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points - 1);
+    return points[a] == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points[a] - 1);
   };
   std::vector<Eigen::Vector3d> c;
   c.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2]));
@@ -146,12 +149,27 @@ int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const 
   const double lo2 = params_.refine_near_min * params_.refine_near_min;
   const double hi2 = params_.refine_near_max * params_.refine_near_max;
   const double dmin2 = params_.d_min * params_.d_min;
+  // the raw contacts in a voxel hash of edge refine_near_max: a centre's nearest
+  // contact within that distance lies in its own or a neighbouring voxel
+  const double h = params_.refine_near_max;
+  const auto key = [h](const Eigen::Vector3d& p, int di, int dj, int dk) {
+    return RepulsiveClusters::KeyOf(p, h, di, dj, dk);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> voxels;
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    if (contacts[i].p_W.allFinite()) voxels[key(contacts[i].p_W, 0, 0, 0)].push_back(static_cast<std::uint32_t>(i));
   int added = 0;
   std::vector<Eigen::Vector3d> left;
   for (const Eigen::Vector3d& c : cell_centres_) {
     // near the surface felt so far, but not on a spot already touched
     double nearest2 = std::numeric_limits<double>::infinity();
-    for (const ContactPoint& k : contacts) nearest2 = std::min(nearest2, (k.p_W - c).squaredNorm());
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int dk = -1; dk <= 1; ++dk) {
+          const auto it = voxels.find(key(c, di, dj, dk));
+          if (it == voxels.end()) continue;
+          for (std::uint32_t k : it->second) nearest2 = std::min(nearest2, (contacts[k].p_W - c).squaredNorm());
+        }
     bool free = true;
     for (const Eigen::Vector3d& f : fingertips_W) free = free && (f - c).squaredNorm() >= dmin2;
     if (nearest2 < lo2 || nearest2 > hi2 || !free) {

@@ -28,10 +28,11 @@ class RepulsiveClusters {
   std::size_t num_raw() const { return raw_; }
   /// Centroids within radius of p, nearest first, at most max_count.
   std::vector<Eigen::Vector3d> Within(const Eigen::Vector3d& p_W, double radius, int max_count) const;
+  /// Key of the voxel of edge cell holding p, shifted by (di, dj, dk) voxels.
+  static std::int64_t KeyOf(const Eigen::Vector3d& p, double cell, int di = 0, int dj = 0, int dk = 0);
 
  private:
   static std::int64_t Key(int i, int j, int k);
-  static std::int64_t KeyOf(const Eigen::Vector3d& p, double cell, int di = 0, int dj = 0, int dk = 0);
   double cell_;
   double coarse_;
   std::unordered_map<std::int64_t, std::uint32_t> index_;
