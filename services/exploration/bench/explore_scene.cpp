@@ -1,7 +1,10 @@
-// Runs one exploration of a scene on a backend and prints its quality:
+// Runs one exploration of a scene on a backend and prints its quality and the
+// CPU time the backend's Advance took (for the sim: the physics of the run):
 //   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
 //   TACTEX_PARAMS="name=value,...": exploration parameter overrides by dotted name
 //   TACTEX_SIM_OPTIONS="<yaml>": backend options (BackendConfig::options_yaml)
+//   TACTEX_TRACE=N: a progress line every N steps; TACTEX_DIAG=1: contact
+//   statistics against the ground truth and where the unconsumed sources lie
 // (a tuning and evaluation tool; the DDS apps are the product).
 #include <algorithm>
 #include <chrono>
