@@ -128,6 +128,7 @@ Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
 
 Status HardwareHandle::Advance() {
   if (Status s = Require(State::kActive, "Advance"); !s.ok()) return s;
+  if (!timing_on_) return Track(loaded_.backend->Advance());
   const double t0 = ThreadCpuSeconds();
   Status s = Track(loaded_.backend->Advance());
   const double dt = ThreadCpuSeconds() - t0;

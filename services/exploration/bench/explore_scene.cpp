@@ -174,6 +174,7 @@ int main(int argc, char** argv) {
   }
   const std::string backend = argc > 3 ? argv[3] : "sim";
   hal::HardwareHandle hw(hal::PluginLoader().Load(backend));
+  hw.EnableAdvanceTiming(true);
   hal::BackendConfig cfg;
   cfg.hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
   cfg.object = scene.object;

@@ -33,7 +33,7 @@ void ControlCore::Update(const ControlInput& in, ControlOutput* out) {
   AddContacts(in, out);
   // IV.B: an attractive source is explored once a fingertip is within d_min
   for (const FingerInput& f : in.fingers) out->deleted_attractive += field_.DeleteAttractiveNear(f.p_W);
-  MaybeRefine(in, out);
+  MaybeRefine(in, out->deleted_attractive);
   const std::vector<SourceGroup> groups =
       in.reconfiguring ? field_.ReconfigurationGroups() : field_.ExplorationGroups();
   FingerVelocities(in, groups, out);
@@ -41,16 +41,15 @@ void ControlCore::Update(const ControlInput& in, ControlOutput* out) {
   cloud_.insert(cloud_.end(), out->new_contacts.begin(), out->new_contacts.end());
 }
 
-void ControlCore::MaybeRefine(const ControlInput& in, ControlOutput* out) {
-  out->added_attractive = 0;
+void ControlCore::MaybeRefine(const ControlInput& in, int deleted_attractive) {
   const int after = params_.field.refine_after_stall_steps;
   if (after <= 0 || field_.refined()) return;
-  if (out->deleted_attractive > 0 || last_deletion_step_ < 0) last_deletion_step_ = in.step;
+  if (deleted_attractive > 0 || last_deletion_step_ < 0) last_deletion_step_ = in.step;
   if (in.reconfiguring || in.step - last_deletion_step_ < after) return;
   std::vector<Eigen::Vector3d> tips;
   tips.reserve(in.fingers.size());
   for (const FingerInput& f : in.fingers) tips.push_back(f.p_W);
-  out->added_attractive = field_.Refine(tips, cloud_);
+  field_.Refine(tips, cloud_);
   last_deletion_step_ = in.step;  // the next round waits for the next stall
 }
 
@@ -136,10 +135,9 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
     }
     out->v_tcp_W = VelocityFromGradient(
         -TcpVelocity(parts, weights, vp.k_cs, vp.k_cs_perp), 1.0, vp.v_max_tcp);
-    const bool palm_touches = std::any_of(in.contacts.begin(), in.contacts.end(),
-                                          [](const PadContact& c) { return c.is_palm; });
     const double n2 = in.palm_n_W.squaredNorm();
-    if (params_.palm.yield_in_contact && palm_touches && n2 > 1e-12) {
+    if (params_.palm.yield_in_contact && n2 > 1e-12 &&
+        std::any_of(in.contacts.begin(), in.contacts.end(), [](const PadContact& c) { return c.is_palm; })) {
       const double into = out->v_tcp_W.dot(in.palm_n_W) / n2;
       if (into > 0.0) out->v_tcp_W -= into * in.palm_n_W;
     }

@@ -23,7 +23,8 @@ class HardwareHandle final {
  public:
   enum class State { kUnconfigured, kInactive, kActive, kFault };
   /// CPU time of the calling thread spent in the backend's Advance() since
-  /// Configure (for a simulation: the physics of each control period).
+  /// Configure (for a simulation: the physics of each control period), kept
+  /// only after EnableAdvanceTiming (two clock reads per period; tools only).
   struct AdvanceTiming {
     long calls = 0;
     double cpu_s = 0.0;      ///< total [s]
@@ -49,6 +50,7 @@ class HardwareHandle final {
   Status WriteCartesian(const CartesianCommand& cmd);
   Status Advance();
   double Now() const;
+  void EnableAdvanceTiming(bool on) { timing_on_ = on; }
   const AdvanceTiming& advance_timing() const { return timing_; }
 
   /// Ground truth if the backend has one (simulation); never for control.
@@ -67,6 +69,7 @@ class HardwareHandle final {
   std::unique_ptr<Kinematics> kinematics_;
   std::unique_ptr<DifferentialIkAdapter> ik_;
   AdvanceTiming timing_;
+  bool timing_on_ = false;
 };
 
 const char* StateName(HardwareHandle::State s);

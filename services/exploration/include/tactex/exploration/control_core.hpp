@@ -45,7 +45,6 @@ struct ControlOutput {
   Eigen::Vector3d palm_target_W = Eigen::Vector3d::UnitZ();  ///< unit palm normal target
   std::vector<ContactPoint> new_contacts;  ///< contacts added this step
   int deleted_attractive = 0;
-  int added_attractive = 0;  ///< by the grid refinement this step
 };
 
 /// The backend-free heart of one control step (paper IV.B-IV.F): source
@@ -68,7 +67,7 @@ class ControlCore {
 
  private:
   void AddContacts(const ControlInput& in, ControlOutput* out);
-  void MaybeRefine(const ControlInput& in, ControlOutput* out);
+  void MaybeRefine(const ControlInput& in, int deleted_attractive);
   void FingerVelocities(const ControlInput& in, const std::vector<SourceGroup>& groups,
                         ControlOutput* out);
   NormalEstimate ContactNormal(int pad, int step, const Eigen::Vector3d& p_c,
