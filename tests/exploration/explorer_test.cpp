@@ -218,12 +218,13 @@ namespace {
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
 // 2500 steps with the default parameters, five start poses. Each floor is set
-// below the mean the defaults really reach (docs/RESULTS.md: 0.912 and 0.836;
+// below the mean the defaults really reach (docs/RESULTS.md: 0.912 and 0.861;
 // floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
 // object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
-// limits 0.10 / 0.04 m/s and the grid refinement), by about the standard
-// deviation of a five-pose mean (0.03-0.05), not at the goals (0.90
-// and 0.80).
+// limits 0.10 / 0.04 m/s and the grid refinement, 0.87 and 0.80 until the
+// large reconfiguration opened the fingers by their joints), by about the
+// standard deviation of a five-pose mean (0.03-0.05), not at the issue's
+// goals (0.90 and 0.80).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -241,7 +242,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Cylinder() {
-  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.80, 13};
+  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.83, 13};
   c.object.kind = hal::ObjectSpec::Kind::kCylinder;
   c.object.radius = 0.03;
   c.object.length = 0.09;
@@ -298,9 +299,12 @@ namespace tactex::exploration {
 namespace {
 
 // A large reconfiguration on the ODE backend (forced by thresholds every
-// speed is below) carries the hand back to its start configuration through
-// the RCP actuators, without a fault, and exploration resumes.
-TEST(SimExploration, LargeReconfigurationReturnsToTheStartWithoutAFault) {
+// speed is below) carries the hand back to its start configuration, without a
+// fault, and exploration resumes: through the RCP actuators, or (the default)
+// with the fingers opened by their joint motors and only the TCP's actuator.
+class LargeReconfiguration : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LargeReconfiguration, ReturnsToTheStartWithoutAFault) {
   const auto available = hal::PluginLoader().Available();
   if (std::find(available.begin(), available.end(), "sim") == available.end())
     GTEST_SKIP() << "sim backend not built";
@@ -322,18 +326,24 @@ TEST(SimExploration, LargeReconfigurationReturnsToTheStartWithoutAFault) {
   p.deadlock.nu_rcp_min = 10.0;
   p.deadlock.nu_rcp2_min = 5.0;  // below every speed: large
   p.deadlock.refractory_steps = 1000;
+  p.deadlock.large_open_fingers = GetParam();
   Explorer ex(*hw, p, EstimateFromObject(o));
   struct EndPose : ExplorationObserver {
     hal::HardwareHandle* hw = nullptr;
     Eigen::Vector3d tcp_at_end = Eigen::Vector3d::Constant(1e9);
+    Eigen::VectorXd q_at_start, q_at_end;
     int contacts_at_start = -1, contacts = 0;
     void OnProgress(const ProgressSample& s) override { contacts = s.contacts; }
     void OnReconfiguration(const ReconfigurationEvent& e) override {
-      if (e.kind == ReconfigurationEvent::Kind::kLargeStart) contacts_at_start = contacts;
-      if (e.kind != ReconfigurationEvent::Kind::kLargeEnd) return;
       hal::JointState js;
-      if (hw->ReadJoints(&js).ok())
-        tcp_at_end = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
+      if (!hw->ReadJoints(&js).ok()) return;
+      if (e.kind == ReconfigurationEvent::Kind::kLargeStart) {
+        contacts_at_start = contacts;
+        q_at_start = js.position;
+      }
+      if (e.kind != ReconfigurationEvent::Kind::kLargeEnd) return;
+      q_at_end = js.position;
+      tcp_at_end = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
     }
   } obs;
   obs.hw = hw.get();
@@ -346,7 +356,20 @@ TEST(SimExploration, LargeReconfigurationReturnsToTheStartWithoutAFault) {
       kin.RcpPosition(kin.Forward(ex.start_configuration()), hw->hand().tcp_rcp());
   EXPECT_LT((obs.tcp_at_end - tcp_start).norm(), 0.02);
   EXPECT_EQ(ex.result().steps, 400);
+  ASSERT_EQ(obs.q_at_end.size(), ex.start_configuration().size());
+  for (int d : hw->hand().finger_dofs()) {
+    const double before = std::abs(obs.q_at_start[d] - ex.start_configuration()[d]);
+    const double after = std::abs(obs.q_at_end[d] - ex.start_configuration()[d]);
+    // by their joint motors every finger joint goes most of the way back (up
+    // to 1.3 rad at <= omega_max in large_steps periods)
+    if (GetParam()) EXPECT_LT(after, std::min(0.2, std::max(0.02, 0.5 * before))) << "finger dof " << d;
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, LargeReconfiguration, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return std::string(i.param ? "FingersOpenedByJoints" : "RcpActuators");
+                         });
 
 }  // namespace
 }  // namespace tactex::exploration

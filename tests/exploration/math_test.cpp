@@ -300,6 +300,26 @@ TEST(DeadlockDetector, SmallReconfigurationEndsAboveTheUpperTcpThreshold) {
   EXPECT_GT(d.nu_tcp(), p.nu_tcp_max);
 }
 
+// with min_small_steps the same fast TCP ends it only after that many steps
+TEST(DeadlockDetector, SmallReconfigurationLastsAtLeastMinSmallSteps) {
+  for (int min_steps : {0, 30}) {
+    DeadlockParams p;
+    p.warmup_steps = 0;
+    p.min_small_steps = min_steps;
+    DeadlockDetector d(p, 0.04);
+    int k = 0;
+    while (d.Update(0.0, 0.5 * (p.nu_rcp_min + p.nu_rcp2_min)) != T::kSmallStart) ASSERT_LT(++k, 500);
+    int end = 1;
+    for (; end <= p.max_small_steps; ++end)
+      if (d.Update(2.5 * p.nu_tcp_max, 0.5 * (p.nu_rcp_min + p.nu_rcp2_min)) == T::kSmallEnd) break;
+    if (min_steps == 0) EXPECT_LT(end, 15);
+    else EXPECT_EQ(end, min_steps);
+  }
+  DeadlockParams bad;
+  bad.min_small_steps = bad.max_small_steps + 1;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(DeadlockDetector, VeryLowRcpSpeedTriggersTheLargeReconfiguration) {
   DeadlockParams p;
   p.warmup_steps = 0;

@@ -126,9 +126,19 @@ struct Trace : exploration::ExplorationObserver {
     hal::JointState js;
     if (hw != nullptr && hw->ReadJoints(&js).ok())
       tcp = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
-    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d tcp %.3f %.3f %.3f\n",
+    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d tcp %.3f %.3f %.3f",
                 p.step, exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
                 p.attractive_remaining, touching, tcp.x(), tcp.y(), tcp.z());
+    if (hw != nullptr && hw->ground_truth() != nullptr && hw->ReadJoints(&js).ok()) {
+      // fingertip RCPs' distance to the true surface [mm] (evaluation only)
+      const auto ks = hw->kinematics().Forward(js.position);
+      std::printf(" tips_mm");
+      for (std::size_t r = 0; r < hw->hand().rcps().size(); ++r)
+        if (static_cast<int>(r) != hw->hand().tcp_rcp())
+          std::printf(" %.0f", 1e3 * hw->ground_truth()->DistanceToSurface(
+                                         hw->kinematics().RcpPosition(ks, static_cast<int>(r))));
+    }
+    std::printf("\n");
   }
   void OnReconfiguration(const exploration::ReconfigurationEvent& e) override {
     if (every > 0) std::printf("  event %s at %d\n", exploration::EventKindName(e.kind), e.step);
@@ -161,7 +171,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s <scene> [steps] [backend] [out.pcd]\n", argv[0]);
     return 2;
   }
-  const scenes::Scene scene = scenes::LoadScene(argv[1]);
+  scenes::Scene scene;
+  try {
+    scene = scenes::LoadScene(argv[1]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
   exploration::ExplorationParams params;
   if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
   if (const char* o = std::getenv("TACTEX_PARAMS")) {

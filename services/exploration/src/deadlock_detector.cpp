@@ -73,7 +73,8 @@ DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double r
       return Transition::kNone;
     case Mode::kSmall:
       // until nu_tcp exceeds nu_tcp_max (bounded in time)
-      if (nu_tcp > params_.nu_tcp_max || in_mode_ >= params_.max_small_steps) {
+      if ((nu_tcp > params_.nu_tcp_max && in_mode_ >= params_.min_small_steps) ||
+          in_mode_ >= params_.max_small_steps) {
         quiet_until_ = steps_ + params_.refractory_steps;
         return Enter(Mode::kExploring, Transition::kSmallEnd);
       }

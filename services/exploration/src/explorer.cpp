@@ -180,7 +180,14 @@ Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& r
         VelocityFromGradient(-kLargeGain * (start_rcp_W_.back() - rcp_p.back()), 1.0, vp.v_max_tcp);
     out.has_palm_target = params_.palm.enabled;
     out.palm_target_W = start_palm_n_W_;
-    if (Status s = hw_.WriteCartesian(io_->Cartesian(out)); !s.ok()) return s;
+    hal::CartesianCommand c = io_->Cartesian(out);
+    if (params_.deadlock.large_open_fingers) {
+      // the fingers open by their joints; only the TCP's actuator stays
+      c.rcps.erase(c.rcps.begin(), c.rcps.end() - 1);
+      if (Status s = hw_.WriteCartesian(c); !s.ok()) return s;
+      return hw_.WriteJoints(io_->FingerReturnCommand(q_now_, q_start_, kLargeGain));
+    }
+    if (Status s = hw_.WriteCartesian(c); !s.ok()) return s;
     return hw_.WriteJoints(io_->CouplingCommand(q_now_));
   }
   const double a = std::min(1.0, k / (0.8 * params_.deadlock.large_steps));

@@ -124,6 +124,18 @@ hal::JointCommand Explorer::Io::CouplingCommand(const Eigen::VectorXd& q) const 
   return c;
 }
 
+hal::JointCommand Explorer::Io::FingerReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target,
+                                                    double gain) const {
+  hal::JointCommand c = Empty(hand.num_dofs());
+  const double w = params.coupling.omega_max;
+  for (int d : hand.finger_dofs()) {
+    c.mode[d] = Mode::kVelocity;
+    c.target[d] = std::clamp(gain * (q_target[d] - q[d]), -w, w);
+    c.max_effort[d] = params.coupling.F0;
+  }
+  return c;
+}
+
 hal::JointCommand Explorer::Io::StopCommand() const {
   return hal::JointCommand::Uniform(Mode::kVelocity, Eigen::VectorXd::Zero(hand.num_dofs()));
 }

@@ -27,6 +27,10 @@ struct Explorer::Io {
   hal::CartesianCommand Cartesian(const ControlOutput& out) const;
   hal::JointCommand CouplingCommand(const Eigen::VectorXd& q) const;
   hal::JointCommand StopCommand() const;
+  /// Force-limited velocity motors on the finger joints toward q_target
+  /// (gain [1/s], at most coupling.omega_max, effort coupling.F0); others free.
+  hal::JointCommand FingerReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target,
+                                        double gain) const;
   hal::JointCommand JointVelocityCommand(const hal::Kinematics& kin, const Eigen::VectorXd& q,
                                          const ControlOutput& out) const;
 

@@ -105,6 +105,8 @@ void DeadlockParams::Validate() const {
   NonNegative("deadlock.warmup_steps", warmup_steps);
   NonNegative("deadlock.refractory_steps", refractory_steps);
   Check(max_small_steps >= 1, "deadlock.max_small_steps", max_small_steps, ">= 1");
+  Check(min_small_steps >= 0 && min_small_steps <= max_small_steps, "deadlock.min_small_steps", min_small_steps,
+        "in [0, deadlock.max_small_steps]");
   Check(large_steps >= 1, "deadlock.large_steps", large_steps, ">= 1");
 }
 

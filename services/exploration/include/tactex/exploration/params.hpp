@@ -124,7 +124,18 @@ struct DeadlockParams {
   /// detector fire 16-18 times on the reference sphere, above the paper's 12)
   int refractory_steps = 120;
   int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
+  /// ... and lasts at least this long, whatever nu_tcp (0: the paper's end at nu_tcp_max)
+  int min_small_steps = 0;
   int large_steps = 50;          ///< duration of the move back to the start [steps]
+  /// Large reconfiguration on a backend with virtual actuators: the finger
+  /// joints are driven back to their start angles by force-limited joint
+  /// velocity motors (coupling.omega_max, coupling.F0) while only the TCP
+  /// and palm actuators move the hand (true), or every RCP actuator pulls its
+  /// RCP straight back to where the start configuration puts it (false). A
+  /// finger lying on the object with its unsensed links cannot be pulled
+  /// straight out through it: the hand stays wedged, and every further
+  /// reconfiguration ends where it began.
+  bool large_open_fingers = true;
   /// Small reconfiguration: the TCP's extra attractive source lies in the
   /// direction of the remaining P_a's mean as seen from the estimated object
   /// centre, at the TCP's present distance from that centre (true), or at the
