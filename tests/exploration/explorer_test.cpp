@@ -218,7 +218,8 @@ namespace {
 // The paper's reference sphere and cylinder in the ODE simulation (the
 // positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
 // 2500 steps with the default parameters, five start poses. Each floor is set
-// below the mean the defaults really reach (docs/RESULTS.md: 0.912 and 0.861;
+// below the mean the defaults really reach (docs/RESULTS.md: 0.912 and 0.861,
+// this test's own cylinder runs 0.859;
 // floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
 // object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
 // limits 0.10 / 0.04 m/s and the grid refinement, 0.87 and 0.80 until the
