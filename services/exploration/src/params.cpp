@@ -105,8 +105,9 @@ void DeadlockParams::Validate() const {
   NonNegative("deadlock.warmup_steps", warmup_steps);
   NonNegative("deadlock.refractory_steps", refractory_steps);
   Check(max_small_steps >= 1, "deadlock.max_small_steps", max_small_steps, ">= 1");
+  const std::string small_range = "in [0, deadlock.max_small_steps = " + std::to_string(max_small_steps) + "]";
   Check(min_small_steps >= 0 && min_small_steps <= max_small_steps, "deadlock.min_small_steps", min_small_steps,
-        "in [0, deadlock.max_small_steps]");
+        small_range.c_str());
   Check(large_steps >= 1, "deadlock.large_steps", large_steps, ">= 1");
 }
 
