@@ -167,10 +167,12 @@ Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& r
   // IV.E: back to the initial configuration by trajectory control
   const int k = detector_.steps_in_mode();
   if (hw_.has_native_cartesian()) {
-    // through the same force-limited RCP and palm actuators as the exploration:
-    // each RCP toward where the start configuration puts it. Switching a hand
-    // pressed onto the object to joint position control instead snapped the
-    // sim's light finger bodies past 5 m/s.
+    // through the same force-limited actuators as the exploration: the TCP
+    // toward where the start configuration puts it, the palm to its start
+    // normal, and the fingers either opened by force-limited joint motors
+    // (large_open_fingers) or each RCP pulled toward its start position.
+    // Switching a hand pressed onto the object to joint position control
+    // instead snapped the sim's light finger bodies past 5 m/s.
     const VelocityParams& vp = params_.velocity;
     ControlOutput out;
     for (std::size_t i = 0; i + 1 < start_rcp_W_.size(); ++i)
