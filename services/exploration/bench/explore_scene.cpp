@@ -3,7 +3,8 @@
 //   tactex_explore_scene <scene> [steps] [backend] [out.pcd]
 //   TACTEX_PARAMS="name=value,...": exploration parameter overrides by dotted name
 //   TACTEX_SIM_OPTIONS="<yaml>": backend options (BackendConfig::options_yaml)
-//   TACTEX_TRACE=N: a progress line every N steps; TACTEX_DIAG=1: contact
+//   TACTEX_TRACE=N: a progress line every N steps (with the fingertips' true
+//   distances to the surface where the backend has a ground truth); TACTEX_DIAG=1: contact
 //   statistics against the ground truth and where the unconsumed sources lie
 // (a tuning and evaluation tool; the DDS apps are the product).
 #include <algorithm>
