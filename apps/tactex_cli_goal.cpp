@@ -1,5 +1,3 @@
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "tactex/exploration/object_estimate.hpp"
@@ -8,31 +6,6 @@
 
 namespace tactex::cli {
 namespace {
-
-// the client plays the camera for meshes: their bounding box in the object frame
-exploration::ObjectEstimate MeshEstimate(const hal::ObjectSpec& o) {
-  std::ifstream in(o.mesh_path);
-  if (!in) throw std::invalid_argument("--mesh: cannot read '" + o.mesh_path + "'");
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    if (line.size() < 2 || line[0] != 'v' || line[1] != ' ') continue;
-    std::istringstream ss(line.substr(2));
-    Eigen::Vector3d v;
-    if (ss >> v.x() >> v.y() >> v.z()) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-      ++n;
-    }
-  }
-  if (n == 0) throw std::invalid_argument("--mesh: no vertices in '" + o.mesh_path + "' (OBJ expected)");
-  exploration::ObjectEstimate e;
-  e.center_W = o.X_WO * (0.5 * o.mesh_scale * (lo + hi));
-  e.orientation_W = Eigen::Quaterniond(o.X_WO.rotation());
-  e.extents = o.mesh_scale * (hi - lo);
-  return e;
-}
 
 }  // namespace
 
@@ -63,7 +36,7 @@ dds::GoalSpec MakeGoal(const ObjectArgs& a) {
     g.scene_name = "object:" + a.kind;
   }
   o.Validate();
-  if (o.kind == hal::ObjectSpec::Kind::kMesh) g.estimate = MeshEstimate(o);
+  if (o.kind == hal::ObjectSpec::Kind::kMesh) g.estimate = exploration::EstimateFromMeshFile(o);
   g.object = o;
   return g;
 }

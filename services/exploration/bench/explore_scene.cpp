@@ -22,6 +22,7 @@
 #include "tactex/exploration/explorer.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 #include "tactex/exploration/param_overrides.hpp"
+#include "tactex/hal/object_spec.hpp"
 #include "tactex/scenes/scene.hpp"
 
 using namespace tactex;
@@ -179,6 +180,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
+  {
+    // the pose as a DDS goal carries it (position + roll-pitch-yaw, idl_conversion.cpp),
+    // so a run here is bit for bit the run of `tactex explore --scene`
+    const Eigen::Vector3d ypr = scene.object.X_WO.rotation().eulerAngles(2, 1, 0);
+    scene.object.X_WO = hal::PoseFromXyzRpy(scene.object.X_WO.translation(), Eigen::Vector3d(ypr[2], ypr[1], ypr[0]));
+  }
   exploration::ExplorationParams params;
   if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
   if (const char* o = std::getenv("TACTEX_PARAMS")) {
@@ -203,16 +210,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s backend: %s\n", backend.c_str(), up.ToString().c_str());
     return 1;
   }
+  // meshes: the box of the vertices in the object frame, as the CLI's goals
+  // (so a sweep runs the same field as `tactex explore`)
   exploration::ObjectEstimate est;
-  if (scene.object.kind == hal::ObjectSpec::Kind::kMesh) {
-    // meshes: the box from the ground truth's samples (simulation only)
-    const auto s = hw.ground_truth()->SampleSurface(20000, 1);
-    Eigen::Vector3d lo = s[0], hi = s[0];
-    for (const auto& p : s) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
-    est.center_W = 0.5 * (lo + hi);
-    est.extents = hi - lo;
-  } else {
-    est = exploration::EstimateFromObject(scene.object);
+  try {
+    est = scene.object.kind == hal::ObjectSpec::Kind::kMesh ? exploration::EstimateFromMeshFile(scene.object)
+                                                            : exploration::EstimateFromObject(scene.object);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
   }
   exploration::Explorer ex(hw, params, est);
   Trace trace;

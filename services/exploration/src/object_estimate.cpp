@@ -1,8 +1,11 @@
 #include "tactex/exploration/object_estimate.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace tactex::exploration {
 
@@ -33,6 +36,30 @@ ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateN
   if (noise.size > 0.0)
     for (int i = 0; i < 3; ++i) e.extents[i] *= std::max(0.5, 1.0 + noise.size * g(rng));
   e.Validate();
+  return e;
+}
+
+ObjectEstimate EstimateFromMeshFile(const hal::ObjectSpec& o) {
+  std::ifstream in(o.mesh_path);
+  if (!in) throw std::invalid_argument("--mesh: cannot read '" + o.mesh_path + "'");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    if (line.size() < 2 || line[0] != 'v' || line[1] != ' ') continue;
+    std::istringstream ss(line.substr(2));
+    Eigen::Vector3d v;
+    if (ss >> v.x() >> v.y() >> v.z()) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+      ++n;
+    }
+  }
+  if (n == 0) throw std::invalid_argument("--mesh: no vertices in '" + o.mesh_path + "' (OBJ expected)");
+  ObjectEstimate e;
+  e.center_W = o.X_WO * (0.5 * o.mesh_scale * (lo + hi));
+  e.orientation_W = Eigen::Quaterniond(o.X_WO.rotation());
+  e.extents = o.mesh_scale * (hi - lo);
   return e;
 }
 
