@@ -6,7 +6,8 @@ usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML]
                        [--scenes NAME,...] [--build DIR]
 
 Runs build/services/exploration/tactex_explore_scene (the exploration core on the ODE
-backend, no DDS) for each scene of models/scenes and each initial TCP standoff, with the
+backend, no DDS; the same estimate and pose as `tactex explore --scene`, so each run is the
+service's run bit for bit) for each scene of models/scenes and each initial TCP standoff, with the
 overrides given (the names a goal's overrides use, see param_overrides.hpp) and the
 simulation options given (sim_backend/README.md), then prints the mean coverage per scene
 and over all runs, and the largest number of reconfigurations. One run of a 2500-step
