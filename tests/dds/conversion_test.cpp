@@ -57,6 +57,22 @@ TEST(Conversion, ParamOverridesNameTheField) {
   EXPECT_FALSE(p.palm.enabled);
   EXPECT_THROW(exploration::ApplyParamOverrides({{"velocity.window_n", 2.5}}, &p), std::invalid_argument);
   EXPECT_THROW(exploration::ApplyParamOverrides({{"nope", 1}}, &p), std::invalid_argument);
+  // the naive baseline's own parameters and this stop's deadlock options are settable too
+  exploration::ApplyParamOverrides({{"naive.seed", 7},
+                                    {"naive.gain", 3.0},
+                                    {"deadlock.large_open_fingers", 0},
+                                    {"deadlock.min_small_steps", 20}},
+                                   &p);
+  EXPECT_EQ(p.naive.seed, 7u);
+  EXPECT_EQ(p.naive.gain, 3.0);
+  EXPECT_FALSE(p.deadlock.large_open_fingers);
+  EXPECT_EQ(p.deadlock.min_small_steps, 20);
+  try {
+    exploration::ApplyParamOverrides({{"naive.seed", -1}}, &p);
+    ADD_FAILURE() << "a negative seed was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("naive.seed"), std::string::npos) << e.what();
+  }
 }
 
 class Validation : public ::testing::Test {

@@ -11,7 +11,9 @@ namespace tactex::exploration {
 using hal::Status;
 
 namespace {
-constexpr double kLargeGain = 2.0;  ///< [1/s] RCP velocity per metre from its start position
+// [1/s] large reconfiguration: RCP velocity per metre from its start position,
+// and finger joint rate per radian from its start angle (FingerReturnCommand)
+constexpr double kLargeGain = 2.0;
 }  // namespace
 
 Explorer::Explorer(hal::HardwareHandle& hw, ExplorationParams params, ObjectEstimate estimate)

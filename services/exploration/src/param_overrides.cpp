@@ -45,6 +45,12 @@ const std::vector<Entry>& Table() {
       TX_REAL(init.standoff), TX_INT(init.move_steps), TX_INT(init.settle_steps), TX_INT(init.ik_iterations),
       TX_INT(termination.max_steps), TX_INT(termination.contact_target),
       TX_REAL(termination.coverage_target), TX_BOOL(termination.stop_when_exhausted),
+      TX_REAL(naive.gain), TX_INT(naive.retarget_steps),
+      Entry{"naive.seed", Kind::kInt,
+            [](ExplorationParams& p, double v) {
+              if (v < 0.0) throw std::invalid_argument("params.naive.seed: must be an integer in [0, 1e9]");
+              p.naive.seed = static_cast<unsigned>(v);
+            }},
       // 0 = the paper's potential field, 1 = the naive baseline
       Entry{"strategy", Kind::kStrategy,
             [](ExplorationParams& p, double v) { p.strategy = static_cast<Strategy>(static_cast<int>(v)); }},

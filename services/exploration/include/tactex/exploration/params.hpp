@@ -47,7 +47,7 @@ struct FieldParams {
   /// 2 / 4 rounds: 0.854 / 0.855 and 0.866 / 0.866 on the two sets (1: 0.849 / 0.858).
   int refine_rounds = 2;
   double refine_near_min = 0.005;  ///< [m]
-  double refine_near_max = 0.020;  ///< [m], <= contact.normal_radius
+  double refine_near_max = 0.020;  ///< [m], in (refine_near_min, 0.1]
   /// A refined source is consumed when a fingertip comes this close [m]
   /// (d_min for the grid's own). Below d_min, a fingertip hovering over the
   /// felt surface does not consume the refined sources next to it without
@@ -110,8 +110,9 @@ struct DeadlockParams {
   /// in contact reads as still; 1 = the instantaneous speed of the last
   /// period. With 1 the sim's jitter (filtered RCP speed 0.02-0.1 m/s while
   /// the hand makes no progress) kept every deadlock from being detected
-  /// (0 reconfigurations in all nine scenes); 12 (0.48 s) fires 1-23 per run,
-  /// the paper's range, at the same coverage (docs/RESULTS.md).
+  /// (0 reconfigurations in all nine scenes); 12 (0.48 s) fired 1-23 per run
+  /// when chosen (0-11 with today's defaults; the paper 10-35), at the same
+  /// coverage (docs/RESULTS.md).
   int speed_window_steps = 12;
   // From the windowed traces: on the sim a hand making progress shows nu_tcp
   // 0.01-0.025 and nu_rcp 0.01-0.025; the kinematic stub stalls below 0.005.
