@@ -57,12 +57,18 @@ TEST(Conversion, ParamOverridesNameTheField) {
   EXPECT_FALSE(p.palm.enabled);
   EXPECT_THROW(exploration::ApplyParamOverrides({{"velocity.window_n", 2.5}}, &p), std::invalid_argument);
   EXPECT_THROW(exploration::ApplyParamOverrides({{"nope", 1}}, &p), std::invalid_argument);
-  // the naive baseline's own parameters and this stop's deadlock options are settable too
+  // the naive baseline's own parameters, the per-finger arrays by element and this
+  // stop's deadlock options are settable too
   exploration::ApplyParamOverrides({{"naive.seed", 7},
                                     {"naive.gain", 3.0},
                                     {"deadlock.large_open_fingers", 0},
-                                    {"deadlock.min_small_steps", 20}},
+                                    {"deadlock.min_small_steps", 20},
+                                    {"velocity.finger_weights[4]", 0.7},
+                                    {"coupling.k[0]", 0.5}},
                                    &p);
+  EXPECT_EQ(p.velocity.finger_weights[4], 0.7);
+  EXPECT_EQ(p.coupling.k[0], 0.5);
+  EXPECT_THROW(exploration::ApplyParamOverrides({{"coupling.k[5]", 0.5}}, &p), std::invalid_argument);
   EXPECT_EQ(p.naive.seed, 7u);
   EXPECT_EQ(p.naive.gain, 3.0);
   EXPECT_FALSE(p.deadlock.large_open_fingers);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 namespace tactex::exploration {
 namespace {
@@ -10,7 +11,7 @@ namespace {
 enum class Kind { kReal, kInt, kBool, kStrategy };
 
 struct Entry {
-  const char* name;
+  std::string name;
   Kind kind;
   std::function<void(ExplorationParams&, double)> set;
 };
@@ -19,8 +20,20 @@ struct Entry {
 #define TX_INT(path) Entry{#path, Kind::kInt, [](ExplorationParams& p, double v) { p.path = static_cast<int>(v); }}
 #define TX_BOOL(path) Entry{#path, Kind::kBool, [](ExplorationParams& p, double v) { p.path = v != 0.0; }}
 
-const std::vector<Entry>& Table() {
-  static const std::vector<Entry> kTable = {
+// the per-finger arrays by element: "velocity.finger_weights[0]" (thumb) .. "[4]" (little)
+std::vector<Entry> FingerArrays() {
+  std::vector<Entry> e;
+  for (int i = 0; i < 5; ++i) {
+    const std::string k = "[" + std::to_string(i) + "]";
+    e.push_back({"velocity.finger_weights" + k, Kind::kReal,
+                 [i](ExplorationParams& p, double v) { p.velocity.finger_weights[i] = v; }});
+    e.push_back({"coupling.k" + k, Kind::kReal, [i](ExplorationParams& p, double v) { p.coupling.k[i] = v; }});
+  }
+  return e;
+}
+
+std::vector<Entry> BuildTable() {
+  std::vector<Entry> t = {
       TX_REAL(control_period),
       TX_REAL(field.grid_spacing), TX_REAL(field.exploration_margin), TX_REAL(field.C_a),
       TX_REAL(field.k_P), TX_REAL(field.softening), TX_REAL(field.d_min), TX_REAL(field.cluster_cell),
@@ -55,6 +68,12 @@ const std::vector<Entry>& Table() {
       Entry{"strategy", Kind::kStrategy,
             [](ExplorationParams& p, double v) { p.strategy = static_cast<Strategy>(static_cast<int>(v)); }},
   };
+  for (Entry& e : FingerArrays()) t.push_back(std::move(e));
+  return t;
+}
+
+const std::vector<Entry>& Table() {
+  static const std::vector<Entry> kTable = BuildTable();
   return kTable;
 }
 
