@@ -49,9 +49,9 @@ void VelocityParams::Validate() const {
   Positive("velocity.v_max_rcp", v_max_rcp);
   Positive("velocity.v_max_tcp", v_max_tcp);
   double total = 0.0;
-  for (double w : finger_weights) {
-    NonNegative("velocity.finger_weights[]", w);
-    total += w;
+  for (std::size_t i = 0; i < finger_weights.size(); ++i) {
+    NonNegative(("velocity.finger_weights[" + std::to_string(i) + "]").c_str(), finger_weights[i]);
+    total += finger_weights[i];
   }
   Positive("velocity.finger_weights (sum)", total);
   NonNegative("velocity.k_cs", k_cs);
@@ -122,7 +122,7 @@ void CouplingParams::Validate() const {
   Positive("coupling.gamma_max", gamma_max);
   Positive("coupling.F0", F0);
   Check(exponent > 0.0 && exponent <= 10.0, "coupling.exponent", exponent, "in (0, 10]");
-  for (double kj : k) Unit("coupling.k[]", kj);
+  for (std::size_t i = 0; i < k.size(); ++i) Unit(("coupling.k[" + std::to_string(i) + "]").c_str(), k[i]);
 }
 
 void InitParams::Validate() const {
