@@ -41,7 +41,7 @@ ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateN
 
 ObjectEstimate EstimateFromMeshFile(const hal::ObjectSpec& o) {
   std::ifstream in(o.mesh_path);
-  if (!in) throw std::invalid_argument("--mesh: cannot read '" + o.mesh_path + "'");
+  if (!in) throw std::invalid_argument("mesh '" + o.mesh_path + "': cannot be read");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   std::string line;
   int n = 0;
@@ -55,7 +55,7 @@ ObjectEstimate EstimateFromMeshFile(const hal::ObjectSpec& o) {
       ++n;
     }
   }
-  if (n == 0) throw std::invalid_argument("--mesh: no vertices in '" + o.mesh_path + "' (OBJ expected)");
+  if (n == 0) throw std::invalid_argument("mesh '" + o.mesh_path + "': no vertex line (an OBJ file is expected)");
   ObjectEstimate e;
   e.center_W = o.X_WO * (0.5 * o.mesh_scale * (lo + hi));
   e.orientation_W = Eigen::Quaterniond(o.X_WO.rotation());

@@ -22,8 +22,8 @@ ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateN
 /// The estimate of a mesh object as a camera that knows the mesh would give
 /// it: the bounding box of its vertices (times mesh_scale) in the object
 /// frame, placed by X_WO. Reads the vertices ("v x y z" lines) of an OBJ
-/// file; throws std::invalid_argument naming "--mesh" if the file cannot be
-/// read or has no vertex. Used by the CLI and the tuning tool alike, so both
+/// file; throws std::invalid_argument naming the mesh path if the file cannot
+/// be read or has no vertex. Used by the CLI and the tuning tool alike, so both
 /// explore a mesh from the same field.
 ObjectEstimate EstimateFromMeshFile(const hal::ObjectSpec& object);
 
