@@ -99,6 +99,11 @@ Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector
   return X;
 }
 
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d ypr = R.eulerAngles(2, 1, 0);
+  return {ypr[2], ypr[1], ypr[0]};
+}
+
 namespace {
 
 // signed distance of p (object frame) to a z-axis cylinder of radius r, half length h

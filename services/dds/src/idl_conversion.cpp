@@ -52,9 +52,7 @@ msg::SceneObject ToIdl(const hal::ObjectSpec& o) {
   m.length(o.length);
   m.size(V(o.size));
   m.position(V(o.X_WO.translation()));
-  // R = Rz(yaw) Ry(pitch) Rx(roll)
-  const Eigen::Vector3d ypr = o.X_WO.rotation().eulerAngles(2, 1, 0);
-  m.rpy(V(Eigen::Vector3d(ypr[2], ypr[1], ypr[0])));
+  m.rpy(V(hal::RpyFromRotation(o.X_WO.rotation())));  // R = Rz(yaw) Ry(pitch) Rx(roll)
   m.mesh_path(o.mesh_path);
   m.mesh_scale(o.mesh_scale);
   return m;

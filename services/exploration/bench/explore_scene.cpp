@@ -180,12 +180,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
-  {
-    // the pose as a DDS goal carries it (position + roll-pitch-yaw, idl_conversion.cpp),
-    // so a run here is bit for bit the run of `tactex explore --scene`
-    const Eigen::Vector3d ypr = scene.object.X_WO.rotation().eulerAngles(2, 1, 0);
-    scene.object.X_WO = hal::PoseFromXyzRpy(scene.object.X_WO.translation(), Eigen::Vector3d(ypr[2], ypr[1], ypr[0]));
-  }
+  // the pose as a DDS goal carries it (position + roll-pitch-yaw, idl_conversion.cpp),
+  // so a run here is bit for bit the run of `tactex explore --scene`
+  scene.object.X_WO =
+      hal::PoseFromXyzRpy(scene.object.X_WO.translation(), hal::RpyFromRotation(scene.object.X_WO.rotation()));
   exploration::ExplorationParams params;
   if (argc > 2) params.termination.max_steps = std::atoi(argv[2]);
   if (const char* o = std::getenv("TACTEX_PARAMS")) {

@@ -84,13 +84,27 @@ bool ExplorationSpace::Contains(const Eigen::Vector3d& p_W, double margin) const
   return (p_B.cwiseAbs().array() <= (half_extents.array() + margin)).all();
 }
 
-std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing) {
-  // per axis round(e / spacing) + 1 points spanning the box (paper IV.A)
-  int n[3];
-  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
+namespace {
+
+// the estimated box's frame
+Eigen::Isometry3d BoxFrame(const ObjectEstimate& est) {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
   X_WB.translation() = est.center_W;
+  return X_WB;
+}
+
+// per axis round(e / spacing) + 1 grid points spanning the box (paper IV.A)
+int GridPoints(const ObjectEstimate& est, double spacing, int axis) {
+  return static_cast<int>(std::lround(est.extents[axis] / spacing)) + 1;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing) {
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = GridPoints(est, spacing, a);
+  const Eigen::Isometry3d X_WB = BoxFrame(est);
   std::vector<Eigen::Vector3d> grid;
   grid.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2]));
   const auto coord = [&](int a, int i) {
@@ -108,12 +122,10 @@ std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, doub
   // cells; an axis of one point keeps that point
   int points[3], n[3];
   for (int a = 0; a < 3; ++a) {
-    points[a] = static_cast<int>(std::lround(est.extents[a] / spacing)) + 1;
+    points[a] = GridPoints(est, spacing, a);
     n[a] = std::max(1, points[a] - 1);
   }
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
-  X_WB.translation() = est.center_W;
+  const Eigen::Isometry3d X_WB = BoxFrame(est);
   const auto coord = [&](int a, int i) {
     return points[a] == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points[a] - 1);
   };
@@ -132,8 +144,7 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
     : params_(params), repulsive_(params.cluster_cell, neighbour_radius) {
   params_.Validate();
   est.Validate();
-  space_.X_WB.linear() = est.orientation_W.normalized().toRotationMatrix();
-  space_.X_WB.translation() = est.center_W;
+  space_.X_WB = BoxFrame(est);
   space_.half_extents = 0.5 * est.extents;
   for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing)) {
     attractive_.Push(p, 1.0);
@@ -158,6 +169,7 @@ int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const 
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> voxels;
   for (std::size_t i = 0; i < contacts.size(); ++i)
     if (contacts[i].p_W.allFinite()) voxels[key(contacts[i].p_W, 0, 0, 0)].push_back(static_cast<std::uint32_t>(i));
+  const double r = params_.refine_d_min > 0.0 ? params_.refine_d_min : params_.d_min;
   int added = 0;
   std::vector<Eigen::Vector3d> left;
   for (const Eigen::Vector3d& c : cell_centres_) {
@@ -177,7 +189,6 @@ int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const 
       continue;
     }
     attractive_.Push(c, 1.0);
-    const double r = params_.refine_d_min > 0.0 ? params_.refine_d_min : params_.d_min;
     delete_r2_.push_back(r * r);
     ++added;
   }

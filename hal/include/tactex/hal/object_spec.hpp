@@ -32,6 +32,8 @@ ObjectSpec::Kind ParseObjectKind(const std::string& s);
 
 /// Pose from x, y, z [m] and roll, pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)).
 Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+/// Roll, pitch, yaw [rad] of R for PoseFromXyzRpy (Eigen's Z-Y-X Euler angles).
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 
 /// Exact geometry of an analytic object (not meshes): signed distance and
 /// closest surface point. Used by the stub's virtual object and by tests.
