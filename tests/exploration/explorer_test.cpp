@@ -125,6 +125,51 @@ TEST_F(StubExploration, ContactTargetTerminates) {
   EXPECT_GE(ex.result().cloud.size(), 10u);
 }
 
+// Forced deadlocks (every speed below the thresholds, small by nu_rcp2_min)
+// on a field whose sources no fingertip consumes: the explorer counts the
+// steps without progress, and once stall_steps have passed the next deadlock
+// is a large reconfiguration; with stall_steps 0 (the paper) none is.
+TEST_F(StubExploration, ADeadlockAfterAStallEscalatesToTheLargeReconfiguration) {
+  for (int stall_steps : {0, 200}) {
+    ExplorationParams p;
+    p.termination.max_steps = 600;
+    p.field.d_min = 1e-6;  // nothing is ever consumed
+    p.field.refine_after_stall_steps = 0;
+    p.deadlock.warmup_steps = 40;
+    p.deadlock.nu_tcp_min = 10.0;
+    p.deadlock.nu_tcp_max = 20.0;  // a small one ends after max_small_steps
+    p.deadlock.nu_rcp_min = 10.0;
+    p.deadlock.nu_rcp2_min = 1e-9;
+    p.deadlock.refractory_steps = 20;
+    p.deadlock.stall_steps = stall_steps;
+    p.deadlock.stall_min_clusters = 100000;  // new clusters never count as progress
+    Explorer ex(*hw_, p, EstimateFromObject(object_));
+    struct Events : ExplorationObserver {
+      int small = 0, large = 0, first_large = -1, small_before_large = 0;
+      void OnReconfiguration(const ReconfigurationEvent& e) override {
+        if (e.kind == ReconfigurationEvent::Kind::kSmallStart) ++small;
+        if (e.kind != ReconfigurationEvent::Kind::kLargeStart) return;
+        if (large++ == 0) {
+          first_large = e.step;
+          small_before_large = small;
+        }
+      }
+    } ev;
+    ex.AddObserver(&ev);
+    ASSERT_TRUE(ex.Run().ok());
+    EXPECT_EQ(ex.result().reason, TerminationReason::kStepBudget);
+    if (stall_steps == 0) {
+      EXPECT_EQ(ev.large, 0);
+      EXPECT_GE(ev.small, 4);
+    } else {
+      ASSERT_GE(ev.large, 1);
+      EXPECT_GE(ev.first_large, stall_steps);
+      EXPECT_GE(ev.small_before_large, 1);  // the first deadlocks stay small
+      EXPECT_EQ(ex.result().reconfigurations_large, ev.large);
+    }
+  }
+}
+
 TEST(StrategyNames, ParseAndNameRoundTrip) {
   Strategy s = Strategy::kNaive;
   EXPECT_TRUE(ParseStrategy("field", &s));
@@ -363,7 +408,9 @@ TEST_P(LargeReconfiguration, ReturnsToTheStartWithoutAFault) {
     const double after = std::abs(obs.q_at_end[d] - ex.start_configuration()[d]);
     // by their joint motors every finger joint goes most of the way back (up
     // to 1.3 rad at <= omega_max in large_steps periods)
-    if (GetParam()) EXPECT_LT(after, std::min(0.2, std::max(0.02, 0.5 * before))) << "finger dof " << d;
+    if (GetParam()) {
+      EXPECT_LT(after, std::min(0.2, std::max(0.02, 0.5 * before))) << "finger dof " << d;
+    }
   }
 }
 

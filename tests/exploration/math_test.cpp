@@ -332,6 +332,33 @@ TEST(DeadlockDetector, VeryLowRcpSpeedTriggersTheLargeReconfiguration) {
   EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kExploring);
 }
 
+// a deadlock the RCP speed alone calls small becomes a large reconfiguration
+// once the caller reports stall_steps without progress (0 = the paper's rule)
+TEST(DeadlockDetector, ADeadlockAfterAStallWithoutProgressStartsTheLargeReconfiguration) {
+  const double rcp = 0.5 * (DeadlockParams{}.nu_rcp_min + DeadlockParams{}.nu_rcp2_min);
+  for (int stall_steps : {0, 150}) {
+    for (int without_progress : {0, 149, 150, 400}) {
+      DeadlockParams p;  // default warm-up: the filtered RCP speed is up to rcp by then
+      p.stall_steps = stall_steps;
+      DeadlockDetector d(p, 0.04);
+      T t = T::kNone;
+      for (int k = 0; k < 500 && t == T::kNone; ++k) t = d.Update(0.0, rcp, without_progress);
+      const bool large = stall_steps > 0 && without_progress >= stall_steps;
+      EXPECT_EQ(t, large ? T::kLargeStart : T::kSmallStart)
+          << "stall_steps " << stall_steps << ", steps without progress " << without_progress;
+    }
+  }
+  // no deadlock without low speeds, however long the stall
+  DeadlockDetector moving(DeadlockParams{}, 0.04);
+  for (int k = 0; k < 400; ++k) EXPECT_EQ(moving.Update(0.03, 0.03, 1000), T::kNone);
+  DeadlockParams bad;
+  bad.stall_steps = -1;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = DeadlockParams{};
+  bad.stall_min_clusters = 0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(Params, DefaultsAreValidAndErrorsNameTheField) {
   EXPECT_NO_THROW(ExplorationParams{}.Validate());
   ExplorationParams p;

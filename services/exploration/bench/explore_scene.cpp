@@ -128,9 +128,9 @@ struct Trace : exploration::ExplorationObserver {
     hal::JointState js;
     if (hw != nullptr && hw->ReadJoints(&js).ok())
       tcp = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
-    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d P_a %2d touching %d tcp %.3f %.3f %.3f",
+    std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d clusters %4d P_a %2d touching %d tcp %.3f %.3f %.3f",
                 p.step, exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
-                p.attractive_remaining, touching, tcp.x(), tcp.y(), tcp.z());
+                p.repulsive_clusters, p.attractive_remaining, touching, tcp.x(), tcp.y(), tcp.z());
     if (hw != nullptr && hw->ground_truth() != nullptr && hw->ReadJoints(&js).ok()) {
       // fingertip RCPs' distance to the true surface [mm] (evaluation only)
       const auto ks = hw->kinematics().Forward(js.position);

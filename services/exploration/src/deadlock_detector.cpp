@@ -57,7 +57,8 @@ DeadlockDetector::Transition DeadlockDetector::Enter(Mode m, Transition t) {
   return t;
 }
 
-DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double rcp_speed) {
+DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double rcp_speed,
+                                                     int steps_without_progress) {
   ++steps_;
   ++in_mode_;
   const double nu_tcp = tcp_.Update(tcp_speed);
@@ -67,7 +68,10 @@ DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double r
       // IV.E: deadlock once nu_tcp < nu_tcp_min and nu_rcp < nu_rcp_min
       if (steps_ < quiet_until_) return Transition::kNone;
       if (nu_tcp < params_.nu_tcp_min && nu_rcp < params_.nu_rcp_min) {
-        if (nu_rcp < params_.nu_rcp2_min) return Enter(Mode::kLarge, Transition::kLargeStart);
+        // ... the large one below nu_rcp2_min, or (not in the paper) after a
+        // stall without progress, where small ones have not freed the hand
+        const bool stalled = params_.stall_steps > 0 && steps_without_progress >= params_.stall_steps;
+        if (nu_rcp < params_.nu_rcp2_min || stalled) return Enter(Mode::kLarge, Transition::kLargeStart);
         return Enter(Mode::kSmall, Transition::kSmallStart);
       }
       return Transition::kNone;

@@ -49,7 +49,7 @@ std::vector<Entry> BuildTable() {
       TX_REAL(deadlock.filter_tau), TX_INT(deadlock.speed_window_steps),
       TX_REAL(deadlock.nu_tcp_min), TX_REAL(deadlock.nu_rcp_min),
       TX_REAL(deadlock.nu_rcp2_min), TX_REAL(deadlock.nu_tcp_max), TX_INT(deadlock.warmup_steps),
-      TX_INT(deadlock.refractory_steps), TX_INT(deadlock.max_small_steps), TX_INT(deadlock.min_small_steps), TX_INT(deadlock.large_steps), TX_BOOL(deadlock.large_open_fingers),
+      TX_INT(deadlock.refractory_steps), TX_INT(deadlock.max_small_steps), TX_INT(deadlock.min_small_steps), TX_INT(deadlock.stall_steps), TX_INT(deadlock.stall_min_clusters), TX_INT(deadlock.large_steps), TX_BOOL(deadlock.large_open_fingers),
       TX_BOOL(deadlock.tcp_goal_around_object), TX_BOOL(deadlock.tcp_goal_novelty_weighted),
       TX_BOOL(palm.enabled), TX_REAL(palm.d_m), TX_REAL(palm.gain), TX_REAL(palm.max_torque),
       TX_BOOL(palm.yield_in_contact),

@@ -106,6 +106,9 @@ void DeadlockParams::Validate() const {
   NonNegative("deadlock.refractory_steps", refractory_steps);
   Check(max_small_steps >= 1, "deadlock.max_small_steps", max_small_steps, ">= 1");
   const std::string small_range = "in [0, deadlock.max_small_steps = " + std::to_string(max_small_steps) + "]";
+  Check(stall_steps >= 0 && stall_steps <= 100000, "deadlock.stall_steps", stall_steps, "in [0, 100000] (0 = off)");
+  Check(stall_min_clusters >= 1 && stall_min_clusters <= 100000, "deadlock.stall_min_clusters", stall_min_clusters,
+        "in [1, 100000]");
   Check(min_small_steps >= 0 && min_small_steps <= max_small_steps, "deadlock.min_small_steps", min_small_steps,
         small_range.c_str());
   Check(large_steps >= 1, "deadlock.large_steps", large_steps, ">= 1");

@@ -52,7 +52,9 @@ class DeadlockDetector {
 
   DeadlockDetector(const DeadlockParams& params, double dt);
   /// One control step with the raw speeds [m/s]; returns what changed.
-  Transition Update(double tcp_speed, double rcp_speed);
+  /// steps_without_progress: how long the exploration has made no progress
+  /// (DeadlockParams::stall_steps; 0 = it has, or the caller does not count).
+  Transition Update(double tcp_speed, double rcp_speed, int steps_without_progress = 0);
   Mode mode() const { return mode_; }
   double nu_tcp() const { return tcp_.value(); }
   double nu_rcp() const { return rcp_.value(); }

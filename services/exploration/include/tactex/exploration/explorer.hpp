@@ -61,6 +61,8 @@ class Explorer {
   hal::Status WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& rcp_p);
   hal::Status WriteJointTarget(const Eigen::VectorXd& q);
   void HandleTransition(DeadlockDetector::Transition t);
+  void TrackProgress(int deleted_attractive);
+  int StepsWithoutProgress() const;
   void Publish(const ControlOutput& out, double nu_tcp, double nu_rcp);
   void Finish(TerminationReason reason, const std::string& message);
   TerminationReason CheckTermination() const;
@@ -79,6 +81,8 @@ class Explorer {
   bool finished_ = false;
   ControlState state_ = ControlState::kInitialising;
   int step_ = 0;
+  int last_progress_step_ = 0;    ///< last consumed source or large reconfiguration step
+  std::vector<int> cluster_ring_;  ///< P_r cluster counts of the last stall_steps steps
   double last_time_ = 0.0;
   Eigen::VectorXd q_start_;
   std::vector<Eigen::Vector3d> start_rcp_W_;  ///< RCPs at q_start_ (fingers, then TCP)

@@ -151,6 +151,20 @@ struct DeadlockParams {
   /// remaining sources lie inside it, end to end, their plain mean is its
   /// centre and the TCP stays where it is.
   bool tcp_goal_novelty_weighted = false;
+  /// Escalation of a deadlock without progress (not in the paper; 0 = off,
+  /// the paper's detector): a deadlock that comes after this many steps in
+  /// which no attractive source was consumed and fewer than
+  /// stall_min_clusters new P_r clusters appeared starts a large
+  /// reconfiguration instead of a small one (the window starts again at the
+  /// end of each large one). A hand clamped onto the object by its unsensed
+  /// finger links (no pad in contact, the fingertips 1-2 cm off the surface)
+  /// reads nu_rcp just above nu_rcp2_min: the small reconfigurations free it
+  /// for a few steps only and it settles back into the same grasp (one r3 l16
+  /// run: ten of them in a row over 1300 steps without a new cluster).
+  /// 150 / 250 steps: sets A / B 0.879 / 0.874 and 0.879 / 0.872 against
+  /// 0.872 / 0.871 (docs/RESULTS.md).
+  int stall_steps = 150;
+  int stall_min_clusters = 3;  ///< progress: this many new P_r clusters in stall_steps, [1, 100000]
   void Validate() const;
 };
 
