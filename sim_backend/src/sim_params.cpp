@@ -82,6 +82,7 @@ void ParseTop(Reader& r, SimParams* p) {
   r.Get("friction", &p->friction);
   r.Get("max_contacts_per_pair", &p->max_contacts_per_pair);
   r.Get("mesh_contact_merge", &p->mesh_contact_merge_m);
+  r.Get("mesh_first_contacts", &p->mesh_first_contacts);
   r.Get("self_collision", &p->self_collision);
   r.Get("rcp_max_force", &p->rcp_max_force);
   r.Get("tcp_max_force", &p->tcp_max_force);

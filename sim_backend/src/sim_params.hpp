@@ -39,6 +39,12 @@ struct SimParams {
   /// Adjacent triangles report the same touch point (27 % of the receiver's
   /// mesh contacts lay within 1 mm of another); each costs the solver 3 rows.
   double mesh_contact_merge_m = 0.001;
+  /// Mesh objects: the collider returns the first max_contacts_per_pair
+  /// contacts it finds (ODE's CONTACTS_UNIMPORTANT) instead of testing every
+  /// triangle the geom's box touches for deeper ones. Receiver bench with the
+  /// palm box on the mesh: 710 -> 617 us, contact joints per substep 11.9 -> 8.2;
+  /// coverage on the receivers unchanged (docs/BENCHMARKS.md).
+  bool mesh_first_contacts = true;
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators
   double rcp_max_force = 5.0;     ///< default fingertip virtual actuator force per axis [N], (0, 1e4]

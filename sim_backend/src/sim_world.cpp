@@ -173,8 +173,12 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     int a = t1.body < 0 ? nb : t1.body, b = t2.body < 0 ? nb : t2.body;
     if (!self_allowed_[a * (nb + 1) + b]) return;
   }
-  int n = dCollide(o1, o2, static_cast<int>(contact_buf_.size()), &contact_buf_[0].geom, sizeof(dContact));
   const bool object = t1.kind == GeomTag::Kind::kObject || t2.kind == GeomTag::Kind::kObject;
+  int flags = static_cast<int>(contact_buf_.size());
+  // the mesh colliders stop at the first max_contacts_per_pair contacts
+  // instead of testing every touched triangle for deeper ones
+  if (object && mesh_data_ != nullptr && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
+  int n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
   // adjacent triangles report the same touch point: keep its first report only
   if (object && mesh_data_ != nullptr) n = DropDuplicateContacts(n);

@@ -150,11 +150,16 @@ TEST(FingertipPush, MeshContactsAtTheSameTouchPointBecomeOneJoint) {
     return sum;
   };
   int touching_all = 0, touching_merged = 0;
-  const int all = joints("mesh_contact_merge: 0", &touching_all);
+  const int all = joints("{mesh_contact_merge: 0, mesh_first_contacts: false}", &touching_all);
   const int merged = joints("", &touching_merged);
   EXPECT_LT(merged, all);
   EXPECT_GT(merged, 0);
   EXPECT_GE(touching_merged, touching_all - 2);  // the pad still senses the object as before
+  // the collider's early stop alone: never more joints, the same sensing
+  int touching_scan = 0;
+  const int scan = joints("mesh_first_contacts: false", &touching_scan);
+  EXPECT_LE(merged, scan);
+  EXPECT_GE(touching_merged, touching_scan - 2);
 }
 
 TEST(FingertipPush, SensorModelQuantisesAndDropsAsConfigured) {
