@@ -260,17 +260,19 @@ TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
 namespace tactex::exploration {
 namespace {
 
-// The paper's reference sphere and cylinder in the ODE simulation (the
-// positions of scenes sphere_r50_close and cylinder_r30_l90_close_horizontal),
-// 2500 steps with the default parameters, five start poses. Each floor is set
-// below the mean the defaults really reach (docs/RESULTS.md: 0.912 and 0.861,
-// this test's own cylinder runs 0.859;
+// The paper's reference sphere, cylinder and telephone receiver in the ODE
+// simulation (the poses of scenes sphere_r50_close,
+// cylinder_r30_l90_close_horizontal and receiver_close_horizontal), 2500 steps
+// with the default parameters, five start poses. Each floor is set below the
+// mean the defaults really reach (docs/RESULTS.md: 0.912, 0.865 and 0.829;
+// this test's own receiver runs 0.856; the receiver, the mesh path's guard,
+// has a floor since the mesh collider's early stop; sphere and cylinder
 // floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
 // object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
 // limits 0.10 / 0.04 m/s and the grid refinement, 0.87 and 0.80 until the
 // large reconfiguration opened the fingers by their joints), by about the
 // standard deviation of a five-pose mean (0.03-0.05), not at the issue's
-// goals (0.90 and 0.80).
+// goals (0.90, 0.80 and 0.70).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -284,6 +286,15 @@ FloorCase Sphere() {
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  return c;
+}
+
+FloorCase Receiver() {
+  FloorCase c{"receiver_close_horizontal", {}, 0.80, 19};
+  c.object.kind = hal::ObjectSpec::Kind::kMesh;
+  c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
+  c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return c;
 }
 
@@ -317,7 +328,8 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
     ASSERT_TRUE(hw->Activate().ok());
     ExplorationParams params;
     params.init.standoff = standoff;
-    Explorer ex(*hw, params, EstimateFromObject(c.object));
+    const bool mesh = c.object.kind == hal::ObjectSpec::Kind::kMesh;
+    Explorer ex(*hw, params, mesh ? EstimateFromMeshFile(c.object) : EstimateFromObject(c.object));
     ASSERT_TRUE(ex.Run().ok());
     ASSERT_NE(hw->ground_truth(), nullptr);
     const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
@@ -333,7 +345,7 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   EXPECT_GE(mean, c.coverage_floor) << c.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder()),
+INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), Receiver()),
                          [](const ::testing::TestParamInfo<FloorCase>& i) {
                            return std::string(i.param.name);
                          });
