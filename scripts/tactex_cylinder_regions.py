@@ -42,17 +42,28 @@ def read_pcd(path):
             break
     try:
         fields, sizes, types = header["FIELDS"], [int(x) for x in header["SIZE"]], header["TYPE"]
+        counts = [int(x) for x in header.get("COUNT", ["1"] * len(fields))]
         n = int(header["POINTS"][0])
+        kind = header["DATA"][0]
     except (KeyError, ValueError, IndexError):
-        sys.exit("%s: not a PCD file (FIELDS, SIZE, TYPE, POINTS missing or malformed)" % path)
+        sys.exit("%s: not a PCD file (FIELDS, SIZE, TYPE, POINTS or DATA missing or malformed)" % path)
     if fields[:3] != ["x", "y", "z"] or sizes[:3] != [4, 4, 4] or types[:3] != ["F", "F", "F"]:
         sys.exit("%s: the first three fields must be float32 x y z, got %s" % (path, fields[:3]))
-    if header["DATA"][0] == "ascii":
-        rows = data[pos:].decode("ascii").split("\n")
-        return np.array([[float(v) for v in r.split()[:3]] for r in rows if r.strip()])
-    if header["DATA"][0] != "binary":
-        sys.exit("%s: DATA %s is not supported (binary or ascii)" % (path, header["DATA"][0]))
-    stride = sum(sizes)
+    if kind == "ascii":
+        try:
+            rows = [r.split() for r in data[pos:].decode("ascii").splitlines() if r.strip()]
+            pts = np.array([[float(v) for v in r[:3]] for r in rows if len(r) >= 3])
+        except (UnicodeDecodeError, ValueError):
+            sys.exit("%s: malformed ASCII point rows" % path)
+        if len(pts) != n:
+            sys.exit("%s: POINTS says %d, the file has %d complete rows" % (path, n, len(pts)))
+        return pts.reshape(-1, 3)
+    if kind != "binary":
+        sys.exit("%s: DATA %s is not supported (binary or ascii)" % (path, kind))
+    stride = sum(sz * c for sz, c in zip(sizes, counts))
+    if n < 0 or len(data) - pos < n * stride:
+        sys.exit("%s: truncated: %d points of %d bytes need %d bytes, the file has %d" %
+                 (path, n, stride, n * stride, len(data) - pos))
     raw = np.frombuffer(data[pos:pos + n * stride], dtype=np.uint8).reshape(n, stride)
     return raw[:, :12].copy().view(np.float32).reshape(n, 3).astype(float)
 
@@ -69,8 +80,9 @@ def surface_samples(radius, length, count, rng):
     return np.stack([rr * np.cos(th), rr * np.sin(th), z], axis=1), on_side
 
 
-def nearest_distance(samples, cloud, chunk=2000):
+def nearest_distance(samples, cloud):
     out = np.empty(len(samples))
+    chunk = max(1, min(2000, 2 * 10 ** 7 // max(1, len(cloud))))  # ~160 MB of distances at most
     c2 = (cloud ** 2).sum(axis=1)
     for i in range(0, len(samples), chunk):
         s = samples[i:i + chunk]
@@ -112,7 +124,8 @@ def main():
     print("total coverage %.3f (%d contacts, %d samples)" % (covered.mean(), len(cloud), a.samples))
     for sign, name in ((-1, "-"), (1, "+")):
         m = ~on_side & (np.sign(samples[:, 2]) == sign)
-        print("cap %s%s: %.2f" % (name, a.axis, covered[m].mean()))
+        if m.any():
+            print("cap %s%s: %.2f" % (name, a.axis, covered[m].mean()))
     lo = -0.5 * a.length
     while lo < 0.5 * a.length - 1e-9:
         hi = min(lo + a.strip, 0.5 * a.length)

@@ -42,8 +42,9 @@ struct SimParams {
   /// Mesh objects: the collider returns the first max_contacts_per_pair
   /// contacts it finds (ODE's CONTACTS_UNIMPORTANT) instead of testing every
   /// triangle the geom's box touches for deeper ones. Receiver bench with the
-  /// palm box on the mesh: 710 -> 617 us, contact joints per substep 11.9 -> 8.2;
-  /// coverage on the receivers unchanged (docs/BENCHMARKS.md).
+  /// palm box on the mesh: 705 -> 624 us (median of 6 interleaved pairs),
+  /// contact joints per substep 11.9 -> 8.2; the receivers' coverage, sets A / B,
+  /// 0.828 / 0.808 -> 0.832 / 0.836 (docs/BENCHMARKS.md, docs/RESULTS.md).
   bool mesh_first_contacts = true;
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators

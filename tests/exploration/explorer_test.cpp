@@ -164,6 +164,8 @@ TEST_F(StubExploration, ADeadlockAfterAStallEscalatesToTheLargeReconfiguration) 
     } else {
       ASSERT_GE(ev.large, 1);
       EXPECT_GE(ev.first_large, stall_steps);
+      // at the first deadlock after the stall: a small one and its refractory time later at most
+      EXPECT_LE(ev.first_large, stall_steps + p.deadlock.max_small_steps + p.deadlock.refractory_steps + 1);
       EXPECT_GE(ev.small_before_large, 1);  // the first deadlocks stay small
       EXPECT_EQ(ex.result().reconfigurations_large, ev.large);
     }

@@ -332,6 +332,44 @@ TEST(DeadlockDetector, VeryLowRcpSpeedTriggersTheLargeReconfiguration) {
   EXPECT_EQ(d.mode(), DeadlockDetector::Mode::kExploring);
 }
 
+// the counter reports a stall only after `window` steps without progress and
+// with fewer than min_clusters new clusters over exactly the last `window` steps
+TEST(StallCounter, CountsStepsWithoutProgressOverItsWindow) {
+  StallCounter off(0, 3);
+  for (int k = 0; k < 500; ++k) off.Record(k, 0, false);
+  EXPECT_EQ(off.StepsWithoutProgress(500), 0);
+
+  const int w = 10;
+  StallCounter c(w, 3);
+  for (int k = 0; k < w; ++k) {
+    EXPECT_EQ(c.StepsWithoutProgress(k), 0) << "step " << k;  // the start counts as progress
+    c.Record(k, 5, false);
+  }
+  EXPECT_EQ(c.StepsWithoutProgress(w), 0);  // steps 0..w-1: w steps, but no count before step 0
+  c.Record(w, 5, false);
+  EXPECT_EQ(c.StepsWithoutProgress(w + 1), w + 1);  // steps 0..w without progress, no new cluster
+  // two new clusters within the window: still a stall (fewer than 3); three: not
+  c.Record(w + 1, 7, false);
+  EXPECT_EQ(c.StepsWithoutProgress(w + 2), w + 2);
+  c.Record(w + 2, 8, false);
+  EXPECT_EQ(c.StepsWithoutProgress(w + 3), 0);
+  // ... until those clusters leave the window: the counts after step k - 1 and k - 1 - w
+  for (int k = w + 3; k <= 2 * w + 1; ++k) {
+    EXPECT_EQ(c.StepsWithoutProgress(k), 0) << "step " << k;
+    c.Record(k, 8, false);
+  }
+  EXPECT_EQ(c.StepsWithoutProgress(2 * w + 2), 2 * w + 2);  // 8 - 7: one new cluster in the window
+  // progress (a consumed source) restarts the count: a stall again w steps after it
+  c.Record(2 * w + 2, 8, true);
+  for (int k = 2 * w + 3; k <= 3 * w + 2; ++k) {
+    EXPECT_EQ(c.StepsWithoutProgress(k), 0) << "step " << k;
+    c.Record(k, 8, false);
+  }
+  EXPECT_EQ(c.StepsWithoutProgress(3 * w + 3), w);
+  EXPECT_THROW(StallCounter(-1, 3), std::invalid_argument);
+  EXPECT_THROW(StallCounter(10, 0), std::invalid_argument);
+}
+
 // a deadlock the RCP speed alone calls small becomes a large reconfiguration
 // once the caller reports stall_steps without progress (0 = the paper's rule)
 TEST(DeadlockDetector, ADeadlockAfterAStallWithoutProgressStartsTheLargeReconfiguration) {

@@ -149,17 +149,56 @@ TEST(FingertipPush, MeshContactsAtTheSameTouchPointBecomeOneJoint) {
     }
     return sum;
   };
-  int touching_all = 0, touching_merged = 0;
+  // the merge alone (the collider scanning every triangle on both sides)
+  int touching_all = 0, touching_merged = 0, touching_first = 0;
   const int all = joints("{mesh_contact_merge: 0, mesh_first_contacts: false}", &touching_all);
-  const int merged = joints("", &touching_merged);
+  const int merged = joints("mesh_first_contacts: false", &touching_merged);
   EXPECT_LT(merged, all);
   EXPECT_GT(merged, 0);
   EXPECT_GE(touching_merged, touching_all - 2);  // the pad still senses the object as before
-  // the collider's early stop alone: never more joints, the same sensing
-  int touching_scan = 0;
-  const int scan = joints("mesh_first_contacts: false", &touching_scan);
-  EXPECT_LE(merged, scan);
-  EXPECT_GE(touching_merged, touching_scan - 2);
+  // the collider's early stop on top (the default)
+  const int first = joints("", &touching_first);
+  EXPECT_GT(first, 0);
+  EXPECT_LE(first, merged);
+  EXPECT_GE(touching_first, touching_merged - 2);
+}
+
+// The whole hand pressed onto the receiver mesh (the palm's boxes and the
+// finger capsules on it, as in the receiver benchmark): the collider's early
+// stop at the first contacts (mesh_first_contacts, the default) makes fewer
+// contact joints than scanning every touched triangle, and the pads feel the
+// object either way. (How much they feel depends on where the press takes the
+// hand, which the two settings send elsewhere; the receiver's coverage floor
+// in tests/exploration is the end-to-end check.)
+TEST(HandPress, MeshFirstContactsMakeFewerJointsAndThePadsStillFeelTheObject) {
+  hal::ObjectSpec o;
+  o.kind = Kind::kMesh;
+  o.mesh_path = test::SourcePath("models/objects/telephone_receiver.obj");
+  o.X_WO = At(Eigen::Vector3d(0.38, 0.0, 0.27), Rot(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  auto press = [&](const std::string& options, int* joints, int* pads) {
+    auto b = test::Make(test::Config(o, options));
+    *joints = *pads = 0;
+    for (int k = 0; k < 200; ++k) {
+      hal::CartesianCommand c;
+      for (int i = 0; i < static_cast<int>(test::Hand()->rcps().size()); ++i) {
+        const Eigen::Vector3d d = o.X_WO.translation() - b->world()->RcpPosition(i);
+        c.rcps.push_back({i, 0.05 * d.normalized(), 0.0});
+      }
+      EXPECT_TRUE(b->WriteCartesian(c).ok());
+      EXPECT_TRUE(b->Advance().ok());
+      if (k < 150) continue;  // closing onto it
+      *joints += b->world()->num_contacts();
+      std::vector<hal::PadReading> r;
+      EXPECT_TRUE(b->ReadPads(&r).ok());
+      for (const auto& p : r) *pads += p.in_contact;
+    }
+  };
+  int joints_first = 0, pads_first = 0, joints_scan = 0, pads_scan = 0;
+  press("", &joints_first, &pads_first);
+  press("mesh_first_contacts: false", &joints_scan, &pads_scan);
+  EXPECT_LT(joints_first, joints_scan);
+  EXPECT_GT(pads_first, 0);
+  EXPECT_GT(pads_scan, 0);
 }
 
 TEST(FingertipPush, SensorModelQuantisesAndDropsAsConfigured) {

@@ -45,6 +45,30 @@ bool SpeedMeter::Update(const std::vector<Eigen::Vector3d>& p, double dt, double
   return ready;
 }
 
+StallCounter::StallCounter(int window, int min_clusters) : window_(window), min_clusters_(min_clusters) {
+  if (window < 0) throw std::invalid_argument("StallCounter: window must be >= 0, got " + std::to_string(window));
+  if (min_clusters < 1)
+    throw std::invalid_argument("StallCounter: min_clusters must be >= 1, got " + std::to_string(min_clusters));
+  if (window > 0) ring_.assign(static_cast<std::size_t>(window) + 1, 0);
+}
+
+void StallCounter::Record(int step, int clusters, bool progress) {
+  if (window_ == 0) return;
+  ring_[static_cast<std::size_t>(step % (window_ + 1))] = clusters;
+  if (progress) last_progress_ = step;
+}
+
+int StallCounter::StepsWithoutProgress(int step) const {
+  // steps since the last progress (the start counts as progress at step -1)
+  const int since = step - 1 - last_progress_;
+  if (window_ == 0 || since < window_ || step <= window_) return 0;
+  // counts after steps step - 1 and step - 1 - window: the clusters the last window steps added
+  const int n = window_ + 1;
+  const int now = ring_[static_cast<std::size_t>((step - 1) % n)];
+  const int then = ring_[static_cast<std::size_t>((step - 1 - window_) % n)];
+  return now - then < min_clusters_ ? since : 0;
+}
+
 DeadlockDetector::DeadlockDetector(const DeadlockParams& params, double dt)
     : params_(params), tcp_(params.filter_tau, dt), rcp_(params.filter_tau, dt) {
   params_.Validate();

@@ -22,6 +22,7 @@ Explorer::Explorer(hal::HardwareHandle& hw, ExplorationParams params, ObjectEsti
       estimate_((estimate.Validate(), estimate)),
       core_(std::make_unique<ControlCore>(params_, estimate_)),
       detector_(params_.deadlock, params_.control_period),
+      stall_(params_.deadlock.stall_steps, params_.deadlock.stall_min_clusters),
       io_(std::make_unique<Io>(hw.hand(), params_)) {
   result_.attractive_initial = core_->field().attractive_initial();
   if (params_.strategy == Strategy::kNaive)
@@ -115,10 +116,11 @@ StepOutcome Explorer::Step() {
       core_->UpdateSources(in, &out);
       naive_->Update(in, core_->field(), &out);
     } else {
-      HandleTransition(detector_.Update(sp.tcp, sp.rcp_mean, StepsWithoutProgress()));
+      HandleTransition(detector_.Update(sp.tcp, sp.rcp_mean, stall_.StepsWithoutProgress(step_)));
       in.reconfiguring = detector_.mode() == DeadlockDetector::Mode::kSmall;
       core_->Update(in, &out);
-      TrackProgress(out.deleted_attractive);
+      stall_.Record(step_, static_cast<int>(core_->field().repulsive().num_clusters()),
+                    out.deleted_attractive > 0 || detector_.mode() == DeadlockDetector::Mode::kLarge);
       large = detector_.mode() == DeadlockDetector::Mode::kLarge;
     }
     finger_states_ = out.finger_states;
@@ -197,25 +199,6 @@ Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& r
   }
   const double a = std::min(1.0, k / (0.8 * params_.deadlock.large_steps));
   return WriteJointTarget(io_->q_from + a * (q_start_ - io_->q_from));
-}
-
-void Explorer::TrackProgress(int deleted_attractive) {
-  const int n = params_.deadlock.stall_steps;
-  if (n <= 0) return;
-  if (cluster_ring_.empty()) cluster_ring_.assign(static_cast<std::size_t>(n), 0);
-  cluster_ring_[static_cast<std::size_t>(step_ % n)] =
-      static_cast<int>(core_->field().repulsive().num_clusters());
-  if (deleted_attractive > 0 || detector_.mode() == DeadlockDetector::Mode::kLarge)
-    last_progress_step_ = step_;
-}
-
-int Explorer::StepsWithoutProgress() const {
-  const int n = params_.deadlock.stall_steps;
-  if (n <= 0 || step_ - last_progress_step_ < n) return 0;
-  // the ring's slot for step_ holds the count n steps ago (step_ - n), the newest is step_ - 1
-  const int now = cluster_ring_[static_cast<std::size_t>((step_ - 1) % n)];
-  const int then = cluster_ring_[static_cast<std::size_t>(step_ % n)];
-  return now - then < params_.deadlock.stall_min_clusters ? step_ - last_progress_step_ : 0;
 }
 
 void Explorer::HandleTransition(DeadlockDetector::Transition t) {

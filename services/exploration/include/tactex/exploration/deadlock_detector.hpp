@@ -43,6 +43,28 @@ class SpeedMeter {
   std::size_t oldest_ = 0, count_ = 0;
 };
 
+/// How long an exploration has made no progress (DeadlockParams::stall_steps,
+/// not in the paper): no step with progress (a consumed attractive source, a
+/// large reconfiguration) for at least `window` steps, and fewer than
+/// `min_clusters` new P_r clusters over the last `window` steps.
+class StallCounter {
+ public:
+  /// window 0: off (StepsWithoutProgress is always 0); throws
+  /// std::invalid_argument for window < 0 or min_clusters < 1.
+  StallCounter(int window, int min_clusters);
+  /// After control step `step` (0, 1, 2, ... in order): the P_r cluster count
+  /// then, and whether the step made progress.
+  void Record(int step, int clusters, bool progress);
+  /// Before control step `step` (the steps before it recorded): the steps since
+  /// the last progress if that is a stall, else 0.
+  int StepsWithoutProgress(int step) const;
+
+ private:
+  int window_, min_clusters_;
+  int last_progress_ = -1;  ///< a step with progress; -1: the start counts as one
+  std::vector<int> ring_;   ///< cluster counts after the last window + 1 steps
+};
+
 /// Deadlock detection and reconfiguration state machine of paper IV.E over
 /// the measured TCP speed and mean RCP speed.
 class DeadlockDetector {

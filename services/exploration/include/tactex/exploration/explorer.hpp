@@ -61,8 +61,6 @@ class Explorer {
   hal::Status WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& rcp_p);
   hal::Status WriteJointTarget(const Eigen::VectorXd& q);
   void HandleTransition(DeadlockDetector::Transition t);
-  void TrackProgress(int deleted_attractive);
-  int StepsWithoutProgress() const;
   void Publish(const ControlOutput& out, double nu_tcp, double nu_rcp);
   void Finish(TerminationReason reason, const std::string& message);
   TerminationReason CheckTermination() const;
@@ -74,6 +72,7 @@ class Explorer {
   std::unique_ptr<ControlCore> core_;
   std::unique_ptr<NaiveStrategy> naive_;  ///< set for Strategy::kNaive
   DeadlockDetector detector_;
+  StallCounter stall_;  ///< steps without progress (deadlock.stall_steps)
   std::unique_ptr<Io> io_;
   std::vector<ExplorationObserver*> observers_;
   std::atomic<bool> cancel_{false};
@@ -81,8 +80,6 @@ class Explorer {
   bool finished_ = false;
   ControlState state_ = ControlState::kInitialising;
   int step_ = 0;
-  int last_progress_step_ = 0;    ///< last consumed source or large reconfiguration step
-  std::vector<int> cluster_ring_;  ///< P_r cluster counts of the last stall_steps steps
   double last_time_ = 0.0;
   Eigen::VectorXd q_start_;
   std::vector<Eigen::Vector3d> start_rcp_W_;  ///< RCPs at q_start_ (fingers, then TCP)

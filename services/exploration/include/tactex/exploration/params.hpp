@@ -152,11 +152,11 @@ struct DeadlockParams {
   /// centre and the TCP stays where it is.
   bool tcp_goal_novelty_weighted = false;
   /// Escalation of a deadlock without progress (not in the paper; 0 = off,
-  /// the paper's detector): a deadlock that comes after this many steps in
-  /// which no attractive source was consumed and fewer than
-  /// stall_min_clusters new P_r clusters appeared starts a large
-  /// reconfiguration instead of a small one (the window starts again at the
-  /// end of each large one). A hand clamped onto the object by its unsensed
+  /// the paper's detector), [0, 100000]: a deadlock that comes after at least
+  /// this many steps in which no attractive source was consumed, and with
+  /// fewer than stall_min_clusters new P_r clusters over the last this many
+  /// steps, starts a large reconfiguration instead of a small one (the count
+  /// starts again at each large one; StallCounter). A hand clamped onto the object by its unsensed
   /// finger links (no pad in contact, the fingertips 1-2 cm off the surface)
   /// reads nu_rcp just above nu_rcp2_min: the small reconfigurations free it
   /// for a few steps only and it settles back into the same grasp (one r3 l16
