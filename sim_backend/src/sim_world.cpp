@@ -174,14 +174,15 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     if (!self_allowed_[a * (nb + 1) + b]) return;
   }
   const bool object = t1.kind == GeomTag::Kind::kObject || t2.kind == GeomTag::Kind::kObject;
+  const bool mesh = object && mesh_data_ != nullptr;
   int flags = static_cast<int>(contact_buf_.size());
   // the mesh colliders stop at the first max_contacts_per_pair contacts
   // instead of testing every touched triangle for deeper ones
-  if (object && mesh_data_ != nullptr && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
+  if (mesh && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
   int n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
   // adjacent triangles report the same touch point: keep its first report only
-  if (object && mesh_data_ != nullptr) n = DropDuplicateContacts(n);
+  if (mesh) n = DropDuplicateContacts(n);
   for (int i = 0; i < n; ++i) {
     dContact& c = contact_buf_[i];
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;

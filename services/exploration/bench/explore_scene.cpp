@@ -126,14 +126,17 @@ struct Trace : exploration::ExplorationObserver {
     for (auto f : p.fingers) touching += f == exploration::FingerState::kContact;
     Eigen::Vector3d tcp = Eigen::Vector3d::Constant(std::nan(""));
     hal::JointState js;
-    if (hw != nullptr && hw->ReadJoints(&js).ok())
-      tcp = hw->kinematics().RcpPosition(hw->kinematics().Forward(js.position), hw->hand().tcp_rcp());
+    const bool have_q = hw != nullptr && hw->ReadJoints(&js).ok();
+    hal::KinematicsState ks;
+    if (have_q) {
+      ks = hw->kinematics().Forward(js.position);
+      tcp = hw->kinematics().RcpPosition(ks, hw->hand().tcp_rcp());
+    }
     std::printf("step %5d %-20s nu_tcp %.4f nu_rcp %.4f contacts %5d clusters %4d P_a %2d touching %d tcp %.3f %.3f %.3f",
                 p.step, exploration::ControlStateName(p.state), p.nu_tcp, p.nu_rcp, p.contacts,
                 p.repulsive_clusters, p.attractive_remaining, touching, tcp.x(), tcp.y(), tcp.z());
-    if (hw != nullptr && hw->ground_truth() != nullptr && hw->ReadJoints(&js).ok()) {
+    if (have_q && hw->ground_truth() != nullptr) {
       // fingertip RCPs' distance to the true surface [mm] (evaluation only)
-      const auto ks = hw->kinematics().Forward(js.position);
       std::printf(" tips_mm");
       for (std::size_t r = 0; r < hw->hand().rcps().size(); ++r)
         if (static_cast<int>(r) != hw->hand().tcp_rcp())
