@@ -262,19 +262,21 @@ TEST(ExplorerErrors, InactiveHandleIsReportedNotThrown) {
 namespace tactex::exploration {
 namespace {
 
-// The paper's reference sphere, cylinder and telephone receiver in the ODE
+// The paper's reference sphere, cylinders and telephone receiver in the ODE
 // simulation (the poses of scenes sphere_r50_close,
-// cylinder_r30_l90_close_horizontal and receiver_close_horizontal), 2500 steps
-// with the default parameters, five start poses. Each floor is set below the
-// mean the defaults really reach (docs/RESULTS.md: 0.912, 0.865 and 0.829;
-// this test's own receiver runs 0.856; the receiver, the mesh path's guard,
-// has a floor since the mesh collider's early stop; sphere and cylinder
-// floors 0.76 and 0.66 until erp 0.6, keep_speed and the TCP goal around the
-// object, 0.80 and 0.71 until k_cs_perp 3, 0.82 and 0.78 until the speed
-// limits 0.10 / 0.04 m/s and the grid refinement, 0.87 and 0.80 until the
-// large reconfiguration opened the fingers by their joints), by about the
-// standard deviation of a five-pose mean (0.03-0.05), not at the issue's
-// goals (0.90, 0.80 and 0.70).
+// cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
+// receiver_close_horizontal), 2500 steps with the default parameters, five
+// start poses. Each floor is set below the mean this test's own runs really
+// reach (0.930, 0.888, 0.776 and 0.884 since the refinement's outer cell
+// layer; the scenes through the service 0.930, 0.925, 0.838 and 0.864,
+// docs/RESULTS.md: the pose's float rounding differs, and one run is a sample
+// of a chaotic process), by about the standard deviation of a five-pose mean
+// (0.03-0.05). Earlier floors: sphere and r3 l9 cylinder 0.76 and 0.66 until
+// erp 0.6, keep_speed and the TCP goal around the object, 0.80 and 0.71
+// until k_cs_perp 3, 0.82 and 0.78 until the speed limits 0.10 / 0.04 m/s and
+// the grid refinement, 0.87 and 0.80 until the large reconfiguration opened
+// the fingers by their joints, 0.87 and 0.83 (receiver 0.80) until the outer
+// cell layer. The long cylinder has a floor since that layer.
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -284,7 +286,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.87, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.90, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -292,7 +294,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Receiver() {
-  FloorCase c{"receiver_close_horizontal", {}, 0.80, 19};
+  FloorCase c{"receiver_close_horizontal", {}, 0.84, 19};
   c.object.kind = hal::ObjectSpec::Kind::kMesh;
   c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -300,15 +302,18 @@ FloorCase Receiver() {
   return c;
 }
 
-FloorCase Cylinder() {
-  FloorCase c{"cylinder_r30_l90_close_horizontal", {}, 0.83, 13};
+// a cylinder r = 3 cm lying across the hand, as the scenes place it
+FloorCase HorizontalCylinder(const char* name, double length, double floor, int max_reconfigurations) {
+  FloorCase c{name, {}, floor, max_reconfigurations};
   c.object.kind = hal::ObjectSpec::Kind::kCylinder;
   c.object.radius = 0.03;
-  c.object.length = 0.09;
+  c.object.length = length;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
   c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return c;
 }
+FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.85, 13); }
+FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.74, 25); }
 
 class SimExploration : public ::testing::TestWithParam<FloorCase> {};
 
@@ -347,7 +352,7 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   EXPECT_GE(mean, c.coverage_floor) << c.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), Receiver()),
+INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), LongCylinder(), Receiver()),
                          [](const ::testing::TestParamInfo<FloorCase>& i) {
                            return std::string(i.param.name);
                          });

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -160,6 +161,7 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   FieldParams p;
   p.refine_after_stall_steps = 100;
   p.refine_rounds = 1;
+  p.refine_outer_cells = 0;  // the cells of the box only (the outer layer: the next test)
   const ObjectEstimate box = Box(0.1, 0.1, 0.1);
   SourceField f(p, box);
   const std::vector<Eigen::Vector3d> centres = MakeGridCellCentres(box, p.grid_spacing);
@@ -205,6 +207,47 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   EXPECT_FALSE(added_at({0.0, 0.0, -0.02})) << "on the felt patch (4 mm)";
   EXPECT_FALSE(added_at({0.0, 0.0, 0.04})) << "far from anything felt";
   EXPECT_EQ(f.Refine({}, felt), 0) << "refines once";
+}
+
+TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
+  const ObjectEstimate box = Box(0.1, 0.1, 0.1);  // 6 grid points per axis: 5 cells
+  const std::vector<Eigen::Vector3d> inner = MakeGridCellCentres(box, 0.02, 0);
+  const std::vector<Eigen::Vector3d> outer = MakeGridCellCentres(box, 0.02, 1);
+  ASSERT_EQ(outer.size(), 343u);  // 7 per axis
+  int beyond = 0;
+  for (const auto& c : outer) {
+    const double m = c.cwiseAbs().maxCoeff();
+    if (m > 0.05) {
+      EXPECT_NEAR(m, 0.06, 1e-9) << "half a spacing beyond a face";
+      ++beyond;
+    }
+  }
+  EXPECT_EQ(beyond, 343 - 125);
+  for (const auto& c : inner)
+    EXPECT_TRUE(std::any_of(outer.begin(), outer.end(), [&](const Eigen::Vector3d& o) { return (o - c).norm() < 1e-9; }));
+
+  // a felt rim on the face x = +0.05 (a cylinder's cap seen from its side): only the
+  // outer layer has candidates beyond it, 1 cm off the face
+  FieldParams p;
+  p.refine_after_stall_steps = 100;
+  p.refine_rounds = 1;
+  std::vector<ContactPoint> felt;
+  for (double y = -0.04; y <= 0.04 + 1e-9; y += 0.004) {
+    ContactPoint c;
+    c.p_W = Eigen::Vector3d(0.045, y, 0.0);
+    felt.push_back(c);
+  }
+  for (int layers : {0, 1}) {
+    p.refine_outer_cells = layers;
+    SourceField f(p, box);
+    for (const auto& c : felt) ASSERT_TRUE(f.AddContact(c.p_W));
+    const std::size_t before = f.attractive().size();
+    ASSERT_GT(f.Refine({}, felt), 0);
+    int outside = 0;
+    for (std::size_t i = before; i < f.attractive().size(); ++i) outside += f.attractive().At(i).x() > 0.05;
+    if (layers == 0) EXPECT_EQ(outside, 0);
+    else EXPECT_GT(outside, 0) << "candidates at x = 0.06 lie 15 mm from the rim";
+  }
 }
 
 TEST(SourceField, FurtherRefinementRoundsAddWhatTheGrownSurfaceQualifies) {

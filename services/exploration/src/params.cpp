@@ -38,6 +38,8 @@ void FieldParams::Validate() const {
         "in [0, field.refine_near_max) m");
   Check(std::isfinite(refine_d_min) && refine_d_min <= 0.1, "field.refine_d_min", refine_d_min,
         "<= 0.1 m (<= 0: d_min)");
+  Check(refine_outer_cells >= 0 && refine_outer_cells <= 3, "field.refine_outer_cells", refine_outer_cells,
+        "in [0, 3]");
   Check(refine_near_max > 0.0 && refine_near_max <= 0.1, "field.refine_near_max", refine_near_max, "in (0, 0.1] m");
 }
 

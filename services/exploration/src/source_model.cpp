@@ -117,23 +117,26 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
   return grid;
 }
 
-std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing) {
+std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing,
+                                                int outer_cells) {
   // the grid's axis a has points[a] points (MakeAttractiveGrid), so points[a] - 1
-  // cells; an axis of one point keeps that point
-  int points[3], n[3];
+  // cells, plus outer_cells layers of cells of the same size outside the box on
+  // either side; an axis of one point keeps that point
+  int points[3], lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     points[a] = GridPoints(est, spacing, a);
-    n[a] = std::max(1, points[a] - 1);
+    lo[a] = points[a] == 1 ? 0 : -outer_cells;
+    hi[a] = points[a] == 1 ? 1 : points[a] - 1 + outer_cells;
   }
   const Eigen::Isometry3d X_WB = BoxFrame(est);
   const auto coord = [&](int a, int i) {
     return points[a] == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points[a] - 1);
   };
   std::vector<Eigen::Vector3d> c;
-  c.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2]));
-  for (int i = 0; i < n[0]; ++i)
-    for (int j = 0; j < n[1]; ++j)
-      for (int k = 0; k < n[2]; ++k) c.push_back(X_WB * Eigen::Vector3d(coord(0, i), coord(1, j), coord(2, k)));
+  c.reserve(static_cast<std::size_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])));
+  for (int i = lo[0]; i < hi[0]; ++i)
+    for (int j = lo[1]; j < hi[1]; ++j)
+      for (int k = lo[2]; k < hi[2]; ++k) c.push_back(X_WB * Eigen::Vector3d(coord(0, i), coord(1, j), coord(2, k)));
   return c;
 }
 
@@ -151,7 +154,7 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
     delete_r2_.push_back(params_.d_min * params_.d_min);
   }
   attractive_initial_ = static_cast<int>(attractive_.size());
-  if (params_.refine_after_stall_steps > 0) cell_centres_ = MakeGridCellCentres(est, params_.grid_spacing);
+  if (params_.refine_after_stall_steps > 0) cell_centres_ = MakeGridCellCentres(est, params_.grid_spacing, params_.refine_outer_cells);
 }
 
 int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts) {

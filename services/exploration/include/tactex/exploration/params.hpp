@@ -47,12 +47,26 @@ struct FieldParams {
   /// 2 / 4 rounds: 0.854 / 0.855 and 0.866 / 0.866 on the two sets (1: 0.849 / 0.858).
   int refine_rounds = 2;
   double refine_near_min = 0.005;  ///< [m]
-  double refine_near_max = 0.020;  ///< [m], in (refine_near_min, 0.1]
+  /// [m], in (refine_near_min, 0.1]. With refine_outer_cells 1: 0.020 /
+  /// 0.025 / 0.030 measured nine-scene means 0.904 / 0.907 / 0.903 (set A),
+  /// 0.902 / 0.905 / 0.901 (B), 0.895 / 0.901 / 0.879 (C); r3 l16 0.788 /
+  /// 0.838 / 0.811, 0.824 / 0.806 / 0.823, 0.760 / 0.787 / 0.757 (docs/RESULTS.md).
+  double refine_near_max = 0.025;
   /// A refined source is consumed when a fingertip comes this close [m]
   /// (d_min for the grid's own). Below d_min, a fingertip hovering over the
   /// felt surface does not consume the refined sources next to it without
   /// touching; <= 0: d_min.
   double refine_d_min = 0.0;
+  /// Layers of grid cells outside the estimated box whose centres are also
+  /// refinement candidates, [0, 3] (0: the box's cells only). The grid spans
+  /// the box, so on a cylinder every cell centre lies inside the object and
+  /// nothing refined draws a finger over its caps; one layer adds candidates
+  /// half a spacing beyond each face. 1 against 0 (refine_near_max 0.020):
+  /// nine-scene means 0.904 / 0.902 / 0.895 against 0.880 / 0.883 / 0.865 on
+  /// sets A / B / C, every scene but the small spheres up (r3 l16 0.788 /
+  /// 0.824 / 0.760 against 0.776 / 0.772 / 0.717); a second layer lies
+  /// farther than refine_near_max from any contact and changes nothing.
+  int refine_outer_cells = 1;
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
 

@@ -55,7 +55,8 @@ struct ExplorationSpace {
 std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing);
 /// The centres of that grid's cells (per axis the midpoints of neighbouring
 /// grid points; the centre for an axis with one point).
-std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing);
+std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing,
+                                                int outer_cells = 0);
 
 /// State of the dynamic potential field (paper IV.B): P_a and clustered P_r.
 class SourceField {
