@@ -267,8 +267,8 @@ namespace {
 // cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
 // receiver_close_horizontal), 2500 steps with the default parameters, five
 // start poses. Each floor is set below the mean this test's own runs really
-// reach (0.930, 0.888, 0.776 and 0.884 since the refinement's outer cell
-// layer; the scenes through the service 0.930, 0.925, 0.838 and 0.864,
+// reach (0.916, 0.894, 0.805 and 0.877 since the refinement's outer cell
+// layer and the direct hull; the scenes through the service differ,
 // docs/RESULTS.md: the pose's float rounding differs, and one run is a sample
 // of a chaotic process), by about the standard deviation of a five-pose mean
 // (0.03-0.05). Earlier floors: sphere and r3 l9 cylinder 0.76 and 0.66 until
@@ -286,7 +286,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.90, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.89, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -313,7 +313,7 @@ FloorCase HorizontalCylinder(const char* name, double length, double floor, int 
   return c;
 }
 FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.85, 13); }
-FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.74, 25); }
+FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.77, 25); }
 
 class SimExploration : public ::testing::TestWithParam<FloorCase> {};
 

@@ -80,6 +80,40 @@ TEST(NormalEstimator, TooFewSourcesOrInsideTheHullGiveNoNormal) {
   EXPECT_FALSE(e.on_hull);
 }
 
+TEST(NormalEstimator, ACubeCornerGivesTheMeanOfItsThreeFaces) {
+  // p_c at a corner of a cube of sources: its hull faces are three squares
+  // (four coplanar points each), each counted once however it is triangulated
+  std::vector<Eigen::Vector3d> others;
+  for (int i = 1; i < 8; ++i) others.emplace_back(i & 1 ? -0.02 : 0.0, i & 2 ? -0.02 : 0.0, i & 4 ? -0.02 : 0.0);
+  const NormalEstimate e = EstimateContactNormal(Eigen::Vector3d::Zero(), others, Eigen::Vector3d(1, 1, 1));
+  ASSERT_TRUE(e.valid);
+  EXPECT_TRUE(e.on_hull);
+  EXPECT_EQ(e.num_points, 8);
+  EXPECT_LT((e.n_W - Eigen::Vector3d(1, 1, 1).normalized()).norm(), 1e-9);
+}
+
+TEST(NormalEstimator, AnApexGivesTheMeanOfTheFacesAroundIt) {
+  // p_c the apex of a pyramid over a regular hexagon, turned: the six faces
+  // around it average to the axis; the base is not one of p_c's triangles
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
+  const Eigen::Vector3d apex(0.1, -0.2, 0.3), axis = R * Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> base;
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * M_PI / 3.0;
+    base.push_back(apex + R * Eigen::Vector3d(0.02 * std::cos(a), 0.02 * std::sin(a), -0.008));
+  }
+  // a hint off the axis (the finger's side) changes nothing: every face is on it
+  const NormalEstimate e = EstimateContactNormal(apex, base, axis + 0.3 * R * Eigen::Vector3d::UnitX());
+  ASSERT_TRUE(e.valid);
+  EXPECT_LT(std::acos(std::min(1.0, e.n_W.dot(axis))), 1e-6);
+  // the apex pushed below the base's plane is inside the hull of the rest plus a point under it
+  std::vector<Eigen::Vector3d> closed = base;
+  closed.push_back(apex - 0.02 * axis);
+  EXPECT_FALSE(EstimateContactNormal(apex - 0.012 * axis, closed, axis).valid);
+}
+
 TEST(NormalEstimator, ProjectionLiesInTheTangentPlane) {
   std::mt19937 rng(4);
   std::normal_distribution<double> g(0.0, 1.0);

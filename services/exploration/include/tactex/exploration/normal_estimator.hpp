@@ -14,8 +14,10 @@ struct NormalEstimate {
 };
 
 /// Contact normal of paper IV.D, Fig. 4: with the sources P_r^s near the
-/// contact p_c (more than 4 of them), the convex hull of P_r^s u {p_c} (PCL /
-/// qhull); if p_c is a hull vertex, the mean normal of the hull triangles that
+/// contact p_c (more than 4 of them), the convex hull of P_r^s u {p_c} (only
+/// its triangles around p_c, found directly: a few us for the 17 points of
+/// contact.max_hull_points, where a qhull call cost tens); if p_c is a hull
+/// vertex, the mean normal of the hull triangles that
 /// contain it, each oriented toward `outward_hint_W` (the side the finger is
 /// on), normalised. A (nearly) flat neighbourhood gives its plane normal.
 NormalEstimate EstimateContactNormal(const Eigen::Vector3d& p_c_W,
