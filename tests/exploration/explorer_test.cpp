@@ -12,6 +12,7 @@
 
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/explorer.hpp"
+#include "tactex/exploration/source_model.hpp"
 #include "tactex/exploration/naive_strategy.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 #include "tactex/hal/hardware_handle.hpp"
@@ -75,7 +76,8 @@ TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   // the plumbing (contacts on the surface, observers, termination), so it
   // uses the former 2.2 cm. See the sim floor test for the defaults.
   p.field.d_min = 0.022;
-  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  const ObjectEstimate estimate = EstimateFromObject(object_);
+  Explorer ex(*hw_, p, estimate);
   Recorder rec;
   ex.AddObserver(&rec);
   ASSERT_TRUE(ex.Run().ok());
@@ -89,8 +91,15 @@ TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   int on_surface = 0;
   for (const ContactPoint& cp : r.cloud) on_surface += std::abs((cp.p_W - c).norm() - 0.05) < 1e-3;
   EXPECT_EQ(on_surface, static_cast<int>(r.cloud.size()));
-  // the field did its work: sources explored, fingers went to several places
-  EXPECT_LT(static_cast<int>(r.attractive_remaining.size()), r.attractive_initial);
+  // the field did its work: grid sources explored, fingers went to several
+  // places (refined sources may have been added, so count the grid's own)
+  const std::vector<Eigen::Vector3d> grid = MakeAttractiveGrid(estimate, p.field.grid_spacing);
+  ASSERT_EQ(static_cast<int>(grid.size()), r.attractive_initial);
+  const auto left = std::count_if(grid.begin(), grid.end(), [&](const Eigen::Vector3d& g) {
+    return std::any_of(r.attractive_remaining.begin(), r.attractive_remaining.end(),
+                       [&](const Eigen::Vector3d& a) { return (a - g).norm() < 1e-6; });  // stored as float
+  });
+  EXPECT_LT(left, r.attractive_initial);
   EXPECT_EQ(rec.finished, 1);
   EXPECT_EQ(rec.progress, r.steps);
   EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
@@ -267,8 +276,8 @@ namespace {
 // cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
 // receiver_close_horizontal), 2500 steps with the default parameters, five
 // start poses. Each floor is set below the mean this test's own runs really
-// reach (0.916, 0.894, 0.805 and 0.877 since the refinement's outer cell
-// layer and the direct hull; the scenes through the service differ,
+// reach (0.936, 0.905, 0.780 and 0.887 since the refinement's outer cell
+// layer, subdivided cells and the direct hull; the scenes through the service differ,
 // docs/RESULTS.md: the pose's float rounding differs, and one run is a sample
 // of a chaotic process), by about the standard deviation of a five-pose mean
 // (0.03-0.05). Earlier floors: sphere and r3 l9 cylinder 0.76 and 0.66 until
@@ -276,7 +285,8 @@ namespace {
 // until k_cs_perp 3, 0.82 and 0.78 until the speed limits 0.10 / 0.04 m/s and
 // the grid refinement, 0.87 and 0.80 until the large reconfiguration opened
 // the fingers by their joints, 0.87 and 0.83 (receiver 0.80) until the outer
-// cell layer. The long cylinder has a floor since that layer.
+// cell layer. The long cylinder has a floor since that layer (0.74: its five
+// runs here spread 0.64-0.85).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -286,7 +296,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.89, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.90, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -294,7 +304,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Receiver() {
-  FloorCase c{"receiver_close_horizontal", {}, 0.84, 19};
+  FloorCase c{"receiver_close_horizontal", {}, 0.85, 19};
   c.object.kind = hal::ObjectSpec::Kind::kMesh;
   c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -312,8 +322,8 @@ FloorCase HorizontalCylinder(const char* name, double length, double floor, int 
   c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return c;
 }
-FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.85, 13); }
-FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.77, 25); }
+FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.87, 13); }
+FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.74, 25); }
 
 class SimExploration : public ::testing::TestWithParam<FloorCase> {};
 

@@ -162,6 +162,7 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   p.refine_after_stall_steps = 100;
   p.refine_rounds = 1;
   p.refine_outer_cells = 0;  // the cells of the box only (the outer layer: the next test)
+  p.refine_cell_subdivision = 1;
   const ObjectEstimate box = Box(0.1, 0.1, 0.1);
   SourceField f(p, box);
   const std::vector<Eigen::Vector3d> centres = MakeGridCellCentres(box, p.grid_spacing);
@@ -179,7 +180,7 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
     }
   const Eigen::Vector3d tip(0.0, 0.0, 0.002);  // a fingertip at the centre (0, 0, 0): not added
   const int before = static_cast<int>(f.attractive().size());
-  const int added = f.Refine({tip}, felt);
+  const int added = f.Refine({tip});
   EXPECT_GT(added, 0);
   EXPECT_EQ(static_cast<int>(f.attractive().size()), before + added);
   for (std::size_t i = before; i < f.attractive().size(); ++i) {
@@ -206,7 +207,7 @@ TEST(SourceField, RefinementAddsCellCentresNearTheFeltSurfaceOnce) {
   EXPECT_FALSE(added_at({0.0, 0.0, 0.0})) << "a fingertip is there";
   EXPECT_FALSE(added_at({0.0, 0.0, -0.02})) << "on the felt patch (4 mm)";
   EXPECT_FALSE(added_at({0.0, 0.0, 0.04})) << "far from anything felt";
-  EXPECT_EQ(f.Refine({}, felt), 0) << "refines once";
+  EXPECT_EQ(f.Refine({}), 0) << "refines once";
 }
 
 TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
@@ -226,11 +227,23 @@ TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
   for (const auto& c : inner)
     EXPECT_TRUE(std::any_of(outer.begin(), outer.end(), [&](const Eigen::Vector3d& o) { return (o - c).norm() < 1e-9; }));
 
+  // subdivided: 14 sub-cells of 1 cm per axis, the outermost centres 1.5 cm beyond the faces
+  const std::vector<Eigen::Vector3d> sub = MakeGridCellCentres(box, 0.02, 1, 2);
+  ASSERT_EQ(sub.size(), 14u * 14u * 14u);
+  double reach = 0.0, gap = 1.0;
+  for (const auto& c : sub) {
+    reach = std::max(reach, c.cwiseAbs().maxCoeff());
+    if (&c != &sub.front()) gap = std::min(gap, (c - sub.front()).norm());
+  }
+  EXPECT_NEAR(reach, 0.065, 1e-9);
+  EXPECT_NEAR(gap, 0.01, 1e-9);
+
   // a felt rim on the face x = +0.05 (a cylinder's cap seen from its side): only the
   // outer layer has candidates beyond it, 1 cm off the face
   FieldParams p;
   p.refine_after_stall_steps = 100;
   p.refine_rounds = 1;
+  p.refine_cell_subdivision = 1;
   std::vector<ContactPoint> felt;
   for (double y = -0.04; y <= 0.04 + 1e-9; y += 0.004) {
     ContactPoint c;
@@ -242,7 +255,7 @@ TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
     SourceField f(p, box);
     for (const auto& c : felt) ASSERT_TRUE(f.AddContact(c.p_W));
     const std::size_t before = f.attractive().size();
-    ASSERT_GT(f.Refine({}, felt), 0);
+    ASSERT_GT(f.Refine({}), 0);
     int outside = 0;
     for (std::size_t i = before; i < f.attractive().size(); ++i) outside += f.attractive().At(i).x() > 0.05;
     if (layers == 0) EXPECT_EQ(outside, 0);
@@ -266,18 +279,18 @@ TEST(SourceField, FurtherRefinementRoundsAddWhatTheGrownSurfaceQualifies) {
     return felt;
   };
   std::vector<ContactPoint> felt = patch(-0.016);
-  const int first = f.Refine({}, felt);  // round 1: the centres 16 mm above (z = 0) and beside it
+  const int first = f.Refine({});  // round 1: the centres 16 mm above (z = 0) and beside it
   EXPECT_GT(first, 0);
   EXPECT_FALSE(f.refined());
   const std::vector<ContactPoint> more = patch(0.036);  // the surface felt so far grows upward
   felt.insert(felt.end(), more.begin(), more.end());
   const int before = static_cast<int>(f.attractive().size());
-  const int second = f.Refine({}, felt);  // round 2: now centres at z = 0.02 / 0.04 qualify too
+  const int second = f.Refine({});  // round 2: now centres at z = 0.02 / 0.04 qualify too
   EXPECT_GT(second, 0);
   for (std::size_t i = before; i < f.attractive().size(); ++i)
     EXPECT_GT(f.attractive().At(i).z(), 0.01) << "z = 0 and below were added in round 1 already";
   EXPECT_TRUE(f.refined());
-  EXPECT_EQ(f.Refine({}, felt), 0) << "two rounds only";
+  EXPECT_EQ(f.Refine({}), 0) << "two rounds only";
 }
 
 TEST(SourceField, NoveltyWeightedMeanLeansToTheLeastExploredSources) {
@@ -295,12 +308,13 @@ TEST(SourceField, RefinedSourcesAreConsumedWithinTheirOwnRadius) {
   FieldParams p;
   p.refine_after_stall_steps = 100;
   p.refine_d_min = 0.008;
+  p.refine_cell_subdivision = 1;  // a candidate at the centre (0, 0, 0)
   SourceField f(p, Box(0.1, 0.1, 0.1));
   std::vector<ContactPoint> felt(1);
   felt[0].p_W = Eigen::Vector3d(0.0, 0.0, -0.016);  // the centre (0, 0, 0) lies 16 mm above it
   ASSERT_TRUE(f.AddContact(felt[0].p_W));
   const std::size_t before = f.attractive().size();
-  ASSERT_GT(f.Refine({}, felt), 0);
+  ASSERT_GT(f.Refine({}), 0);
   const std::size_t after = f.attractive().size();
   // 10 mm from the centre: inside d_min (12 mm) but outside refine_d_min (8 mm)
   f.DeleteAttractiveNear({0.0, 0.010, 0.0});

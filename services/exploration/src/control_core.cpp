@@ -49,7 +49,7 @@ void ControlCore::MaybeRefine(const ControlInput& in, int deleted_attractive) {
   std::vector<Eigen::Vector3d> tips;
   tips.reserve(in.fingers.size());
   for (const FingerInput& f : in.fingers) tips.push_back(f.p_W);
-  field_.Refine(tips, cloud_);
+  field_.Refine(tips);
   last_deletion_step_ = in.step;  // the next round waits for the next stall
 }
 

@@ -39,6 +39,7 @@ std::vector<Entry> BuildTable() {
       TX_REAL(field.k_P), TX_REAL(field.softening), TX_REAL(field.d_min), TX_REAL(field.cluster_cell),
       TX_INT(field.refine_after_stall_steps), TX_INT(field.refine_rounds), TX_REAL(field.refine_near_min), TX_REAL(field.refine_near_max),
       TX_REAL(field.refine_d_min), TX_INT(field.refine_outer_cells),
+      TX_INT(field.refine_cell_subdivision),
       TX_INT(velocity.window_n), TX_REAL(velocity.window_spacing), TX_BOOL(velocity.analytic_gradient),
       TX_REAL(velocity.k_v), TX_REAL(velocity.v_max_rcp), TX_REAL(velocity.v_max_tcp),
       TX_REAL(velocity.k_cs), TX_REAL(velocity.k_cs_perp), TX_REAL(velocity.rcp_max_force),

@@ -40,6 +40,8 @@ void FieldParams::Validate() const {
         "<= 0.1 m (<= 0: d_min)");
   Check(refine_outer_cells >= 0 && refine_outer_cells <= 3, "field.refine_outer_cells", refine_outer_cells,
         "in [0, 3]");
+  Check(refine_cell_subdivision >= 1 && refine_cell_subdivision <= 4, "field.refine_cell_subdivision",
+        refine_cell_subdivision, "in [1, 4]");
   Check(refine_near_max > 0.0 && refine_near_max <= 0.1, "field.refine_near_max", refine_near_max, "in (0, 0.1] m");
 }
 

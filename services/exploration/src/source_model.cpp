@@ -118,19 +118,21 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
 }
 
 std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing,
-                                                int outer_cells) {
+                                                int outer_cells, int subdivision) {
   // the grid's axis a has points[a] points (MakeAttractiveGrid), so points[a] - 1
   // cells, plus outer_cells layers of cells of the same size outside the box on
-  // either side; an axis of one point keeps that point
+  // either side; each cell split into subdivision^3 equal ones; an axis of one
+  // point keeps that point
   int points[3], lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     points[a] = GridPoints(est, spacing, a);
-    lo[a] = points[a] == 1 ? 0 : -outer_cells;
-    hi[a] = points[a] == 1 ? 1 : points[a] - 1 + outer_cells;
+    lo[a] = points[a] == 1 ? 0 : -outer_cells * subdivision;
+    hi[a] = points[a] == 1 ? 1 : (points[a] - 1 + outer_cells) * subdivision;
   }
   const Eigen::Isometry3d X_WB = BoxFrame(est);
   const auto coord = [&](int a, int i) {
-    return points[a] == 1 ? 0.0 : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / (points[a] - 1);
+    return points[a] == 1 ? 0.0
+                          : -0.5 * est.extents[a] + est.extents[a] * (i + 0.5) / ((points[a] - 1) * subdivision);
   };
   std::vector<Eigen::Vector3d> c;
   c.reserve(static_cast<std::size_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])));
@@ -154,54 +156,54 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
     delete_r2_.push_back(params_.d_min * params_.d_min);
   }
   attractive_initial_ = static_cast<int>(attractive_.size());
-  if (params_.refine_after_stall_steps > 0) cell_centres_ = MakeGridCellCentres(est, params_.grid_spacing, params_.refine_outer_cells);
+  if (params_.refine_after_stall_steps > 0) {
+    const double h = params_.refine_near_max;
+    for (const Eigen::Vector3d& c : MakeGridCellCentres(est, params_.grid_spacing, params_.refine_outer_cells,
+                                                        params_.refine_cell_subdivision)) {
+      candidate_voxels_[RepulsiveClusters::KeyOf(c, h)].push_back(static_cast<std::uint32_t>(candidates_.size()));
+      candidates_.push_back({c, std::numeric_limits<double>::infinity(), false});
+    }
+  }
 }
 
-int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts) {
+int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W) {
   if (refined()) return 0;
   ++rounds_;
   const double lo2 = params_.refine_near_min * params_.refine_near_min;
   const double hi2 = params_.refine_near_max * params_.refine_near_max;
   const double dmin2 = params_.d_min * params_.d_min;
-  // the raw contacts in a voxel hash of edge refine_near_max: a centre's nearest
-  // contact within that distance lies in its own or a neighbouring voxel
-  const double h = params_.refine_near_max;
-  const auto key = [h](const Eigen::Vector3d& p, int di, int dj, int dk) {
-    return RepulsiveClusters::KeyOf(p, h, di, dj, dk);
-  };
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> voxels;
-  for (std::size_t i = 0; i < contacts.size(); ++i)
-    if (contacts[i].p_W.allFinite()) voxels[key(contacts[i].p_W, 0, 0, 0)].push_back(static_cast<std::uint32_t>(i));
   const double r = params_.refine_d_min > 0.0 ? params_.refine_d_min : params_.d_min;
   int added = 0;
-  std::vector<Eigen::Vector3d> left;
-  for (const Eigen::Vector3d& c : cell_centres_) {
+  for (Candidate& c : candidates_) {
     // near the surface felt so far, but not on a spot already touched
-    double nearest2 = std::numeric_limits<double>::infinity();
-    for (int di = -1; di <= 1; ++di)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int dk = -1; dk <= 1; ++dk) {
-          const auto it = voxels.find(key(c, di, dj, dk));
-          if (it == voxels.end()) continue;
-          for (std::uint32_t k : it->second) nearest2 = std::min(nearest2, (contacts[k].p_W - c).squaredNorm());
-        }
+    if (c.added || c.nearest2 < lo2 || c.nearest2 > hi2) continue;
     bool free = true;
-    for (const Eigen::Vector3d& f : fingertips_W) free = free && (f - c).squaredNorm() >= dmin2;
-    if (nearest2 < lo2 || nearest2 > hi2 || !free) {
-      left.push_back(c);
-      continue;
-    }
-    attractive_.Push(c, 1.0);
+    for (const Eigen::Vector3d& f : fingertips_W) free = free && (f - c.p_W).squaredNorm() >= dmin2;
+    if (!free) continue;
+    attractive_.Push(c.p_W, 1.0);
     delete_r2_.push_back(r * r);
+    c.added = true;
     ++added;
   }
-  cell_centres_ = std::move(left);
   return added;
 }
 
 bool SourceField::AddContact(const Eigen::Vector3d& p_W) {
   if (!p_W.allFinite() || !space_.Contains(p_W, params_.exploration_margin)) return false;
   repulsive_.Add(p_W);
+  // a centre whose nearest contact is within refine_near_max lies in this
+  // contact's voxel or a neighbouring one
+  if (!candidates_.empty())
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int dk = -1; dk <= 1; ++dk) {
+          const auto it = candidate_voxels_.find(RepulsiveClusters::KeyOf(p_W, params_.refine_near_max, di, dj, dk));
+          if (it == candidate_voxels_.end()) continue;
+          for (std::uint32_t k : it->second) {
+            Candidate& c = candidates_[k];
+            c.nearest2 = std::min(c.nearest2, (p_W - c.p_W).squaredNorm());
+          }
+        }
   return true;
 }
 

@@ -67,6 +67,12 @@ struct FieldParams {
   /// 0.824 / 0.760 against 0.776 / 0.772 / 0.717); a second layer lies
   /// farther than refine_near_max from any contact and changes nothing.
   int refine_outer_cells = 1;
+  /// Each grid cell (and outer cell) offers the centres of subdivision^3
+  /// equal sub-cells as candidates, [1, 4] (1: the cells' own centres). 2
+  /// against 1: sets A / B / C 0.908 / 0.911 / 0.912 against 0.903 / 0.899 /
+  /// 0.893, r3 l16 0.861 / 0.832 / 0.815 against 0.849 / 0.798 / 0.760; 3:
+  /// 0.904 / 0.915 / 0.909, r3 l16 0.796 / 0.838 / 0.799 (docs/RESULTS.md).
+  int refine_cell_subdivision = 2;
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
 

@@ -56,7 +56,7 @@ std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, doubl
 /// The centres of that grid's cells (per axis the midpoints of neighbouring
 /// grid points; the centre for an axis with one point).
 std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing,
-                                                int outer_cells = 0);
+                                                int outer_cells = 0, int subdivision = 1);
 
 /// State of the dynamic potential field (paper IV.B): P_a and clustered P_r.
 class SourceField {
@@ -74,11 +74,13 @@ class SourceField {
   /// Deletes every attractive source closer than d_min to p; returns how many.
   int DeleteAttractiveNear(const Eigen::Vector3d& p_W);
   /// Grid refinement (FieldParams::refine_*): adds the cell centres whose
-  /// nearest raw contact lies in [refine_near_min, refine_near_max] and that
-  /// are d_min or farther from every fingertip; returns how many. Each call is
-  /// one of refine_rounds rounds (a centre is added at most once); later calls
-  /// add nothing. O(centres x contacts) per round.
-  int Refine(const std::vector<Eigen::Vector3d>& fingertips_W, const std::vector<ContactPoint>& contacts);
+  /// nearest contact (of those AddContact took) lies in [refine_near_min,
+  /// refine_near_max] and that are d_min or farther from every fingertip;
+  /// returns how many. Each call is one of refine_rounds rounds (a centre is
+  /// added at most once); later calls add nothing. O(centres) per round:
+  /// AddContact keeps each centre's nearest distance up to date (the centres
+  /// within refine_near_max of the contact, through a voxel hash).
+  int Refine(const std::vector<Eigen::Vector3d>& fingertips_W);
   bool refined() const { return rounds_ >= params_.refine_rounds; }
 
   /// Groups for eq. (1) in exploration: P_a with c_a, P_r with c_r.
@@ -101,7 +103,16 @@ class SourceField {
   RepulsiveClusters repulsive_;
   int attractive_initial_ = 0;
   std::vector<double> delete_r2_;  ///< per attractive source: squared consumption radius
-  std::vector<Eigen::Vector3d> cell_centres_;  ///< not added yet
+  /// Refinement candidates: the cell centres, each one's squared distance to
+  /// the nearest contact within refine_near_max (else infinity), whether it
+  /// was added, and the centres by voxel of edge refine_near_max
+  struct Candidate {
+    Eigen::Vector3d p_W;
+    double nearest2;
+    bool added;
+  };
+  std::vector<Candidate> candidates_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> candidate_voxels_;
   int rounds_ = 0;
 };
 
