@@ -61,8 +61,8 @@ NormalEstimate EstimateContactNormal(const Eigen::Vector3d& p_c,
   // For points in general position these are the facets around the vertex
   // p_c that qhull would give; a plane several triangles share (coplanar
   // points) counts once. p_c inside the hull: no triangle. Against PCL's
-  // ConvexHull on 20 000 random sphere patches: the same validity in every
-  // case, normals within 2.2 deg (mean 0.0002 deg).
+  // ConvexHull on 20 000 random sphere patches: the same validity in all but
+  // one case, normals within 2.2 deg (mean 0.0002 deg; docs/RESULTS.md).
   const std::size_t m = pts.size();
   double scale = 0.0;
   for (const auto& p : pts) scale = std::max(scale, (p - p_c).norm());

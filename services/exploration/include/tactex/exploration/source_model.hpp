@@ -54,7 +54,9 @@ struct ExplorationSpace {
 /// spanning it (one at the centre for an extent below spacing / 2).
 std::vector<Eigen::Vector3d> MakeAttractiveGrid(const ObjectEstimate& est, double spacing);
 /// The centres of that grid's cells (per axis the midpoints of neighbouring
-/// grid points; the centre for an axis with one point).
+/// grid points; the centre for an axis with one point), with outer_cells
+/// layers of cells of the same size outside the box, each cell split into
+/// subdivision^3 equal cells whose centres are returned.
 std::vector<Eigen::Vector3d> MakeGridCellCentres(const ObjectEstimate& est, double spacing,
                                                 int outer_cells = 0, int subdivision = 1);
 
