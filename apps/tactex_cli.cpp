@@ -63,7 +63,7 @@ class ProgressBar {
     std::string bar(n, '#');
     bar += std::string(w - n, '.');
     char line[256];
-    std::snprintf(line, sizeof line, "\r[%s] step %5d/%d  contacts %6d  attractive %3d/%-3d  reconf %d small %d large  %-12s",
+    std::snprintf(line, sizeof line, "\r[%s] step %5d/%d  contacts %6d  attractive %3d (grid %d)  reconf %d small %d large  %-12s",
                   bar.c_str(), last_.step, steps_, last_.contacts, last_.attractive_remaining, last_.attractive_initial,
                   small_, large_, exploration::ControlStateName(last_.state));
     if (enabled_) std::fputs(line, stderr);
@@ -178,8 +178,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
                            (chunks.empty() || *chunks.rbegin() + 1 == result->cloud_chunks);
   }
   const auto files = cli::WriteOutputs(out_dir, *result, info);
-  std::cout << result->steps << " steps, " << result->contacts << " contacts, attractive " << result->attractive_remaining
-            << "/" << result->attractive_initial << ", reconfigurations " << result->reconfigurations_small << " small "
+  // the refinement adds sources to the grid's: left can exceed the grid's count
+  std::cout << result->steps << " steps, " << result->contacts << " contacts, attractive sources left "
+            << result->attractive_remaining << " (grid " << result->attractive_initial << ", plus refined), reconfigurations " << result->reconfigurations_small << " small "
             << result->reconfigurations_large << " large, " << result->wall_time_s << " s\n";
   if (result->has_quality)
     std::cout << "coverage(5 mm) " << result->coverage_5mm << ", mean error " << result->mean_error_mm
