@@ -263,6 +263,39 @@ TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
   }
 }
 
+TEST(SourceField, RefinementWithTheDefaultsMatchesABruteForceSearch) {
+  // the defaults (outer layer, half-size cells) and contacts that arrive one by
+  // one over a curved patch, some outside the exploration space: the centres
+  // added are exactly those whose nearest taken contact is in the band
+  FieldParams p;
+  const ObjectEstimate box = Box(0.1, 0.1, 0.1);
+  SourceField f(p, box);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Eigen::Vector3d> taken;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), 2.0 + g(rng)).normalized();
+    const Eigen::Vector3d c = (i % 50 == 0 ? 0.2 : 0.05) * d;  // every 50th far outside
+    if (f.AddContact(c)) taken.push_back(c);
+  }
+  ASSERT_LT(taken.size(), 400u);
+  const Eigen::Vector3d tip(0.0, 0.0, 0.06);
+  const std::size_t before = f.attractive().size();
+  ASSERT_GT(f.Refine({tip}), 0);
+  std::vector<Eigen::Vector3d> added;
+  for (std::size_t i = before; i < f.attractive().size(); ++i) added.push_back(f.attractive().At(i));
+  std::size_t expected = 0;
+  for (const Eigen::Vector3d& c : MakeGridCellCentres(box, p.grid_spacing, p.refine_outer_cells, p.refine_cell_subdivision)) {
+    double d = 1.0;
+    for (const auto& k : taken) d = std::min(d, (k - c).norm());
+    const bool qualifies = d >= p.refine_near_min && d <= p.refine_near_max && (c - tip).norm() >= p.d_min;
+    const bool was_added = std::any_of(added.begin(), added.end(), [&](const Eigen::Vector3d& a) { return (a - c).norm() < 1e-6; });
+    EXPECT_EQ(was_added, qualifies) << c.transpose() << " nearest contact " << d;
+    expected += qualifies;
+  }
+  EXPECT_EQ(added.size(), expected);
+}
+
 TEST(SourceField, FurtherRefinementRoundsAddWhatTheGrownSurfaceQualifies) {
   FieldParams p;
   p.refine_after_stall_steps = 100;
