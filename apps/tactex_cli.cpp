@@ -197,6 +197,12 @@ int Status(const Common& c, const std::string& goal_id) {
   dds::ExplorationClient client({c.domain, c.service, "", c.qos});
   if (!client.WaitForService(5000ms)) std::cerr << "warning: service '" << c.service << "' not seen\n";
   auto st = client.GetStatus(id, 3000ms);
+  // a late joiner receives the goal's kept states oldest first: let the rest
+  // of that history arrive before answering with a non-final state
+  if (st && !dds::IsTerminal(st->state)) {
+    std::this_thread::sleep_for(300ms);
+    st = client.GetStatus(id, 0ms);
+  }
   if (!st) {
     std::cout << "unknown goal " << goal_id << " (never seen, or past its retention time)\n";
     return 1;

@@ -170,7 +170,10 @@ TEST(Protocol, LateJoinerGetsFinalStatusAndResultTwice) {
   for (int i = 0; i < 2; ++i) {  // the result can be read more than once
     ExplorationClient late(ClientFor(cfg));
     ASSERT_TRUE(late.WaitForService(kWait));
-    auto st = late.GetStatus(id, kWait);
+    // the kept history delivers the goal's earlier states first: a late
+    // GetStatus can answer ACCEPTED (seen once in a CI run); the final state
+    // is WaitForEnd's
+    auto st = late.WaitForEnd(id, kWait);
     ASSERT_TRUE(st);
     EXPECT_EQ(st->state, GoalState::kSucceeded);
     auto res = late.WaitForResult(id, kWait);

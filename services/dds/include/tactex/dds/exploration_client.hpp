@@ -49,6 +49,9 @@ class ExplorationClient {
   void Cancel(const GoalId& id);
   void CancelAll();
   /// Latest status seen for the goal (waits up to timeout for a first one).
+  /// A client that joins after the goal ran receives the status topic's kept
+  /// history of the goal (its last states, oldest first), so its first answer
+  /// can be an earlier state; WaitForEnd gives the final one.
   std::optional<GoalStatusInfo> GetStatus(const GoalId& id, Duration timeout);
   /// Waits for a terminal status (REJECTED included).
   std::optional<GoalStatusInfo> WaitForEnd(const GoalId& id, Duration timeout);
