@@ -180,8 +180,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
   const auto files = cli::WriteOutputs(out_dir, *result, info);
   // the refinement adds sources to the grid's: left can exceed the grid's count
   std::cout << result->steps << " steps, " << result->contacts << " contacts, attractive sources left "
-            << result->attractive_remaining << " (grid " << result->attractive_initial << ", plus refined), reconfigurations " << result->reconfigurations_small << " small "
-            << result->reconfigurations_large << " large, " << result->wall_time_s << " s\n";
+            << result->attractive_remaining << " (grid " << result->attractive_initial << ", plus refined), "
+            << "reconfigurations " << result->reconfigurations_small << " small " << result->reconfigurations_large
+            << " large, " << result->wall_time_s << " s\n";
   if (result->has_quality)
     std::cout << "coverage(5 mm) " << result->coverage_5mm << ", mean error " << result->mean_error_mm
               << " mm, chamfer " << result->chamfer_mm << " mm\n";

@@ -12,6 +12,11 @@ namespace {
 
 std::vector<SourceGroup> Lone(const PointSet& s, double coeff) { return {{&s, coeff}}; }
 
+// p is one of the points (within tol; attractive sources are stored as float)
+bool Holds(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p, double tol = 1e-6) {
+  return std::any_of(points.begin(), points.end(), [&](const Eigen::Vector3d& q) { return (q - p).norm() < tol; });
+}
+
 TEST(Field, VelocityPointsTowardLoneAttractiveSource) {
   PointSet a;
   a.Push(Eigen::Vector3d(0.1, 0.05, -0.02));
@@ -225,7 +230,7 @@ TEST(SourceField, AnOuterLayerOfCellsReachesBeyondTheBoxFaces) {
   }
   EXPECT_EQ(beyond, 343 - 125);
   for (const auto& c : inner)
-    EXPECT_TRUE(std::any_of(outer.begin(), outer.end(), [&](const Eigen::Vector3d& o) { return (o - c).norm() < 1e-9; }));
+    EXPECT_TRUE(Holds(outer, c, 1e-9));
 
   // subdivided: 14 sub-cells of 1 cm per axis, the outermost centres 1.5 cm beyond the faces
   const std::vector<Eigen::Vector3d> sub = MakeGridCellCentres(box, 0.02, 1, 2);
@@ -289,7 +294,7 @@ TEST(SourceField, RefinementWithTheDefaultsMatchesABruteForceSearch) {
     double d = 1.0;
     for (const auto& k : taken) d = std::min(d, (k - c).norm());
     const bool qualifies = d >= p.refine_near_min && d <= p.refine_near_max && (c - tip).norm() >= p.d_min;
-    const bool was_added = std::any_of(added.begin(), added.end(), [&](const Eigen::Vector3d& a) { return (a - c).norm() < 1e-6; });
+    const bool was_added = Holds(added, c);
     EXPECT_EQ(was_added, qualifies) << c.transpose() << " nearest contact " << d;
     expected += qualifies;
   }

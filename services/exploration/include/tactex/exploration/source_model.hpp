@@ -81,7 +81,8 @@ class SourceField {
   /// returns how many. Each call is one of refine_rounds rounds (a centre is
   /// added at most once); later calls add nothing. O(centres) per round:
   /// AddContact keeps each centre's nearest distance up to date (the centres
-  /// within refine_near_max of the contact, through a voxel hash).
+  /// within refine_near_max of the contact, through a voxel hash) until the
+  /// last round, which frees them.
   int Refine(const std::vector<Eigen::Vector3d>& fingertips_W);
   bool refined() const { return rounds_ >= params_.refine_rounds; }
 
