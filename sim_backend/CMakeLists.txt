@@ -17,6 +17,7 @@ add_library(tactex_sim_core STATIC
   src/ode_context.cpp
   src/sim_params.cpp
   src/object_model.cpp
+  src/capsule_mesh_collider.cpp
   src/actuators.cpp
   src/sim_world.cpp
   src/sim_world_build.cpp

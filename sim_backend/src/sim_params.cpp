@@ -83,6 +83,7 @@ void ParseTop(Reader& r, SimParams* p) {
   r.Get("max_contacts_per_pair", &p->max_contacts_per_pair);
   r.Get("mesh_contact_merge", &p->mesh_contact_merge_m);
   r.Get("mesh_first_contacts", &p->mesh_first_contacts);
+  r.Get("capsule_mesh_collider", &p->capsule_mesh_collider);
   r.Get("self_collision", &p->self_collision);
   r.Get("rcp_max_force", &p->rcp_max_force);
   r.Get("tcp_max_force", &p->tcp_max_force);
@@ -120,6 +121,9 @@ void SimParams::Validate() const {
   Range(friction, 0.0, 100.0, "friction");
   Range(max_contacts_per_pair, 1, 64, "max_contacts_per_pair");
   Range(mesh_contact_merge_m, 0.0, 0.01, "mesh_contact_merge");
+  if (capsule_mesh_collider != "tactex" && capsule_mesh_collider != "ode")
+    throw std::invalid_argument("sim backend option 'capsule_mesh_collider' = '" + capsule_mesh_collider +
+                                "' must be 'tactex' or 'ode'");
   Range(rcp_max_force, 0.0, 1e4, "rcp_max_force", true);
   Range(tcp_max_force, 0.0, 1e4, "tcp_max_force", true);
   Range(palm_max_torque, 0.0, 1e4, "palm_max_torque", true);

@@ -46,6 +46,14 @@ struct SimParams {
   /// contact joints per substep 11.9 -> 8.2; the receivers' coverage, sets A / B,
   /// 0.828 / 0.808 -> 0.832 / 0.836 (docs/BENCHMARKS.md, docs/RESULTS.md).
   bool mesh_first_contacts = true;
+  /// Mesh objects: who collides the finger links' capsules with the mesh.
+  /// "ode": ODE's capsule-trimesh collider (also honours mesh_first_contacts),
+  /// called only when the mesh's own tree (CapsuleMeshCollider) finds a
+  /// triangle within the radius. "tactex": CapsuleMeshCollider's contacts
+  /// (exact distances, at most three spread contacts): 12 % less physics on
+  /// the receiver bench, but the receivers' coverage 4-6 points lower
+  /// (docs/BENCHMARKS.md, docs/RESULTS.md), so not the default.
+  std::string capsule_mesh_collider = "ode";
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators
   double rcp_max_force = 5.0;     ///< default fingertip virtual actuator force per axis [N], (0, 1e4]

@@ -63,7 +63,7 @@ void SimWorld::Destroy() {
   if (!world_) return;
   if (object_geom_) dGeomDestroy(object_geom_);
   if (ground_) dGeomDestroy(ground_);
-  if (mesh_data_) dGeomTriMeshDataDestroy(mesh_data_);
+  mesh_data_.reset();  // after the geom made from it
   dSpaceDestroy(robot_space_);  // destroys the robot geoms it contains
   dJointGroupDestroy(contacts_);
   dWorldDestroy(world_);  // destroys bodies and joints
@@ -179,7 +179,16 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
   // the mesh colliders stop at the first max_contacts_per_pair contacts
   // instead of testing every touched triangle for deeper ones
   if (mesh && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
-  int n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
+  const bool capsule = mesh && (dGeomGetClass(o1) == dCapsuleClass || dGeomGetClass(o2) == dCapsuleClass);
+  int n = 0;
+  if (capsule && params_.capsule_mesh_collider == "tactex") {
+    n = CollideCapsuleMesh(o1, o2, static_cast<int>(contact_buf_.size()));
+  } else {
+    // ODE's capsule-trimesh collider walks its tree even when nothing is
+    // near: the mesh's own tree first tells whether anything may be
+    if (capsule && !CapsuleNearMesh(dGeomGetClass(o1) == dCapsuleClass ? o1 : o2)) return;
+    n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
+  }
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
   // adjacent triangles report the same touch point: keep its first report only
   if (mesh) n = DropDuplicateContacts(n);
@@ -194,6 +203,50 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     dJointAttach(j, t1.body >= 0 ? bodies_[t1.body] : nullptr, t2.body >= 0 ? bodies_[t2.body] : nullptr);
     if (object && robot.body >= 0) RecordPadContact(robot.body, ToEigen(c.geom.pos));
   }
+}
+
+void SimWorld::CapsuleAxis(dGeomID cap, Eigen::Vector3d* a_O, Eigen::Vector3d* b_O, double* radius) const {
+  dReal r = 0, length = 0;
+  dGeomCapsuleGetParams(cap, &r, &length);
+  const dReal* R = dGeomGetRotation(cap);  // the capsule's axis is its z
+  const Eigen::Vector3d c = ToEigen(dGeomGetPosition(cap)), z(R[2], R[6], R[10]);
+  *a_O = X_OW_ * (c - 0.5 * length * z);
+  *b_O = X_OW_ * (c + 0.5 * length * z);
+  *radius = r;
+}
+
+bool SimWorld::CapsuleNearMesh(dGeomID cap) const {
+  Eigen::Vector3d a, b;
+  double r = 0.0;
+  CapsuleAxis(cap, &a, &b, &r);
+  // ODE reports contacts up to ~0.12 mm deep where the exact distance
+  // exceeds the radius (three receiver episodes); 0.5 mm beyond lost none
+  return capsule_collider_->MayTouch(a, b, r + 5e-4);
+}
+
+int SimWorld::CollideCapsuleMesh(dGeomID o1, dGeomID o2, int max_contacts) {
+  const bool first = dGeomGetClass(o1) == dCapsuleClass;
+  Eigen::Vector3d a, b;
+  double radius = 0.0;
+  CapsuleAxis(first ? o1 : o2, &a, &b, &radius);
+  MeshContact found[3];
+  const int n = capsule_collider_->Collide(a, b, radius, std::min(max_contacts, 3), params_.mesh_contact_merge_m, found);
+  const Eigen::Isometry3d X_WO = X_OW_.inverse();
+  for (int i = 0; i < n; ++i) {
+    dContactGeom& g = contact_buf_[i].geom;
+    const Eigen::Vector3d p = X_WO * found[i].p;
+    // ODE's convention: moving o1 along the normal separates the pair
+    const Eigen::Vector3d nrm = (first ? 1.0 : -1.0) * (X_WO.linear() * found[i].n);
+    for (int k = 0; k < 3; ++k) {
+      g.pos[k] = p[k];
+      g.normal[k] = nrm[k];
+    }
+    g.depth = found[i].depth;
+    g.g1 = o1;
+    g.g2 = o2;
+    g.side1 = g.side2 = -1;
+  }
+  return n;
 }
 
 int SimWorld::DropDuplicateContacts(int n) {

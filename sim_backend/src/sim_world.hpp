@@ -8,7 +8,9 @@
 #include <ode/ode.h>
 
 #include "actuators.hpp"
+#include "capsule_mesh_collider.hpp"
 #include "ode_context.hpp"
+#include "ode_trimesh.hpp"
 #include "object_model.hpp"
 #include "sim_params.hpp"
 #include "tactex/hal/hand_description.hpp"
@@ -110,6 +112,11 @@ class SimWorld {
   void Collide(int substep);
   static void NearCallback(void* data, dGeomID o1, dGeomID o2);
   void HandleContacts(dGeomID o1, dGeomID o2);
+  /// The capsule o1 or o2 against the mesh object through capsule_collider_.
+  int CollideCapsuleMesh(dGeomID o1, dGeomID o2, int max_contacts);
+  /// Whether the capsule may touch the mesh object (capsule_collider_'s bound).
+  bool CapsuleNearMesh(dGeomID cap) const;
+  void CapsuleAxis(dGeomID cap, Eigen::Vector3d* a_O, Eigen::Vector3d* b_O, double* radius) const;
   int DropDuplicateContacts(int n);  // compacts contact_buf_[0, n), returns the count kept
   void RecordPadContact(int body, const Eigen::Vector3d& p_W);
   std::string CheckBodies() const;
@@ -129,9 +136,9 @@ class SimWorld {
   dJointGroupID contacts_ = nullptr;
   dGeomID ground_ = nullptr;
   dGeomID object_geom_ = nullptr;
-  dTriMeshDataID mesh_data_ = nullptr;
-  std::vector<double> mesh_vertices_;  // storage ODE's trimesh data points into
-  std::vector<dTriIndex> mesh_indices_;
+  std::unique_ptr<OdeTriMeshData> mesh_data_;  // mesh objects
+  std::unique_ptr<CapsuleMeshCollider> capsule_collider_;  // mesh objects: the tree over its triangles
+  Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();  // world in the object's frame
 
   std::vector<dBodyID> bodies_;
   std::vector<std::string> body_names_;

@@ -35,16 +35,11 @@ void WorldBuilder::BuildObject(SimWorld& w) {
     case Kind::kBox: w.object_geom_ = dCreateBox(nullptr, o.size.x(), o.size.y(), o.size.z()); break;
     case Kind::kMesh: {
       const TriangleMesh& m = w.object_->mesh();
-      for (const auto& v : m.vertices) w.mesh_vertices_.insert(w.mesh_vertices_.end(), {v.x(), v.y(), v.z()});
-      for (const auto& t : m.triangles)
-        for (int i : t) w.mesh_indices_.push_back(static_cast<dTriIndex>(i));
-      w.mesh_data_ = dGeomTriMeshDataCreate();
-      dGeomTriMeshDataBuildDouble(w.mesh_data_, w.mesh_vertices_.data(), 3 * sizeof(double),
-                                  static_cast<int>(m.vertices.size()), w.mesh_indices_.data(),
-                                  static_cast<int>(w.mesh_indices_.size()), 3 * sizeof(dTriIndex));
-      w.object_geom_ = dCreateTriMesh(nullptr, w.mesh_data_, nullptr, nullptr, nullptr);
+      w.mesh_data_ = std::make_unique<OdeTriMeshData>(m);
+      w.object_geom_ = dCreateTriMesh(nullptr, w.mesh_data_->id(), nullptr, nullptr, nullptr);
       // temporal coherence caches for the hand's primitive kinds
       for (int cls : {dSphereClass, dBoxClass, dCapsuleClass}) dGeomTriMeshEnableTC(w.object_geom_, cls, 1);
+      w.capsule_collider_ = std::make_unique<CapsuleMeshCollider>(m);
       break;
     }
   }
@@ -53,6 +48,7 @@ void WorldBuilder::BuildObject(SimWorld& w) {
   RotationToOde(o.X_WO.linear(), R);
   dGeomSetPosition(w.object_geom_, o.X_WO.translation().x(), o.X_WO.translation().y(), o.X_WO.translation().z());
   dGeomSetRotation(w.object_geom_, R);
+  w.X_OW_ = o.X_WO.inverse();
   w.tags_.push_back(GeomTag{GeomTag::Kind::kObject, -1, -1});
   dGeomSetData(w.object_geom_, &w.tags_.back());
 }

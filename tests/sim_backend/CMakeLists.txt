@@ -1,6 +1,6 @@
 # ODE simulation backend: unit tests, physics tests, scenes, HAL conformance
 set(SIM_TEST_LIBS tactex_sim_core tactex::scenes)
-foreach(t sim_params object_model scene sim_contact sim_world sim_chain)
+foreach(t sim_params object_model capsule_mesh_collider scene sim_contact sim_world sim_chain)
   tactex_add_test(tactex_${t}_test SOURCES ${t}_test.cpp LIBS ${SIM_TEST_LIBS})
   target_include_directories(tactex_${t}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()

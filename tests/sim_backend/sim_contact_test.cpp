@@ -2,6 +2,7 @@
 // a static object, silent pads elsewhere, deterministic results.
 #include <gtest/gtest.h>
 
+#include "object_model.hpp"
 #include "sim_test_util.hpp"
 
 namespace tactex::sim {
@@ -163,6 +164,18 @@ TEST(FingertipPush, MeshContactsAtTheSameTouchPointBecomeOneJoint) {
   EXPECT_GE(touching_first, touching_merged - 2);
 }
 
+// one control period of every RCP moving toward the object's origin at 5 cm/s
+template <class Backend>
+hal::Status PressStep(Backend& b, const hal::ObjectSpec& o) {
+  hal::CartesianCommand c;
+  for (int i = 0; i < static_cast<int>(test::Hand()->rcps().size()); ++i) {
+    const Eigen::Vector3d d = o.X_WO.translation() - b.world()->RcpPosition(i);
+    c.rcps.push_back({i, 0.05 * d.normalized(), 0.0});
+  }
+  const hal::Status s = b.WriteCartesian(c);
+  return s.ok() ? b.Advance() : s;
+}
+
 // The whole hand pressed onto the receiver mesh (the palm's boxes and the
 // finger capsules on it, as in the receiver benchmark): the collider's early
 // stop at the first contacts (mesh_first_contacts, the default) makes fewer
@@ -179,13 +192,7 @@ TEST(HandPress, MeshFirstContactsMakeFewerJointsAndThePadsStillFeelTheObject) {
     auto b = test::Make(test::Config(o, options));
     *joints = *pads = 0;
     for (int k = 0; k < 200; ++k) {
-      hal::CartesianCommand c;
-      for (int i = 0; i < static_cast<int>(test::Hand()->rcps().size()); ++i) {
-        const Eigen::Vector3d d = o.X_WO.translation() - b->world()->RcpPosition(i);
-        c.rcps.push_back({i, 0.05 * d.normalized(), 0.0});
-      }
-      EXPECT_TRUE(b->WriteCartesian(c).ok());
-      EXPECT_TRUE(b->Advance().ok());
+      EXPECT_TRUE(PressStep(*b, o).ok());
       if (k < 150) continue;  // closing onto it
       *joints += b->world()->num_contacts();
       std::vector<hal::PadReading> r;
@@ -199,6 +206,38 @@ TEST(HandPress, MeshFirstContactsMakeFewerJointsAndThePadsStillFeelTheObject) {
   EXPECT_LT(joints_first, joints_scan);
   EXPECT_GT(pads_first, 0);
   EXPECT_GT(pads_scan, 0);
+}
+
+// The same press with the finger links' capsules collided by tactex's own
+// CapsuleMeshCollider (capsule_mesh_collider: tactex): the press runs, the
+// pads feel the object, and the readings lie closer to the mesh, since that
+// collider's contacts lie on it. Measured: at most 1.23 mm off (the rest
+// comes from ODE's sphere and box contacts, inside their geoms); ODE's
+// capsule contacts (the default) 2.35 mm in this press, 5.7 mm in a whole
+// receiver episode.
+TEST(HandPress, OwnCapsuleColliderRunsAndKeepsPadReadingsOnTheMesh) {
+  hal::ObjectSpec o;
+  o.kind = Kind::kMesh;
+  o.mesh_path = test::SourcePath("models/objects/telephone_receiver.obj");
+  o.X_WO = At(Eigen::Vector3d(0.38, 0.0, 0.27), Rot(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  const ObjectModel truth(o);
+  auto b = test::Make(test::Config(o, "capsule_mesh_collider: tactex"));
+  int pads = 0, joints = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(PressStep(*b, o).ok());
+    joints += b->world()->num_contacts();
+    std::vector<hal::PadReading> r;
+    ASSERT_TRUE(b->ReadPads(&r).ok());
+    for (const auto& p : r) {
+      if (!p.in_contact) continue;
+      ++pads;
+      worst = std::max(worst, truth.DistanceToSurface(p.p_W));
+    }
+  }
+  EXPECT_GT(joints, 0);
+  EXPECT_GT(pads, 50);
+  EXPECT_LT(worst, 1.5e-3) << worst;
 }
 
 TEST(FingertipPush, SensorModelQuantisesAndDropsAsConfigured) {

@@ -49,6 +49,9 @@ TEST(SimParams, ErrorsNameTheFieldAndRange) {
   EXPECT_NE(ErrorOf("pads: {resolutio: 3}").find("pads.resolutio"), std::string::npos);
   EXPECT_NE(ErrorOf("substeps: many").find("substeps"), std::string::npos);
   EXPECT_NE(ErrorOf("[1, 2").find("YAML"), std::string::npos);
+  EXPECT_NE(ErrorOf("capsule_mesh_collider: bullet").find("'capsule_mesh_collider' = 'bullet' must be 'tactex' or 'ode'"),
+            std::string::npos);
+  EXPECT_EQ(SimParams::FromYaml("capsule_mesh_collider: tactex").capsule_mesh_collider, "tactex");
 }
 
 }  // namespace
