@@ -37,7 +37,8 @@ struct MeshContact {
 /// one collider may serve any number of threads.
 class CapsuleMeshCollider {
  public:
-  /// Builds the tree. The mesh must be non-empty (as LoadTriangleMesh ensures).
+  /// Builds the tree. Throws std::invalid_argument for a mesh without a
+  /// triangle of non-zero area.
   explicit CapsuleMeshCollider(const TriangleMesh& mesh);
 
   /// Contacts of the capsule with axis a-b (mesh frame) and radius r > 0.
@@ -50,8 +51,8 @@ class CapsuleMeshCollider {
   /// bound, no contacts computed): false means the capsule touches nothing.
   bool MayTouch(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) const;
 
+  /// Triangles in the tree (those of zero area are left out).
   int num_triangles() const { return static_cast<int>(tris_.size()); }
-  int num_nodes() const { return static_cast<int>(nodes_.size()); }
 
  private:
   struct Tri {

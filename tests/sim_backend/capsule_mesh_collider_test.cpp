@@ -58,6 +58,18 @@ TEST(CapsuleMeshCollider, ACapsuleLyingOnAFloorIsHeldAtBothEndsWithItsPenetratio
   EXPECT_GT(x_max - x_min, 0.6 * kL);  // spread along the capsule, not all at one place
 }
 
+TEST(CapsuleMeshCollider, ZeroAreaTrianglesAreLeftOutAndAMeshOfOnlyThoseIsRefused) {
+  TriangleMesh m = Floor(0.05, 2);  // 8 triangles
+  m.vertices.push_back(m.vertices[2]);  // (0.05, -0.05, 0): v0, v1 and it lie on one line
+  m.triangles.push_back({0, 1, static_cast<int>(m.vertices.size()) - 1});
+  EXPECT_EQ(CapsuleMeshCollider(m).num_triangles(), 8);
+  TriangleMesh flat;
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  flat.triangles = {{0, 1, 2}};
+  EXPECT_THROW(CapsuleMeshCollider{flat}, std::invalid_argument);
+  EXPECT_THROW(CapsuleMeshCollider{TriangleMesh{}}, std::invalid_argument);
+}
+
 TEST(CapsuleMeshCollider, NothingAboveTheRadiusOrBeyondTheMesh) {
   const CapsuleMeshCollider c(Floor(0.05, 12));
   MeshContact out[3];
