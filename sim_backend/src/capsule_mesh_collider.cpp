@@ -101,29 +101,24 @@ CapsuleMeshCollider::CapsuleMeshCollider(const TriangleMesh& mesh) {
   }
   if (all.empty()) throw std::invalid_argument("CapsuleMeshCollider: every triangle of the mesh has zero area");
   std::vector<int> order(all.size());
-  std::vector<Vector3d> centroids(all.size());
-  for (size_t i = 0; i < all.size(); ++i) {
-    order[i] = static_cast<int>(i);
-    centroids[i] = (all[i].v0 + all[i].v1 + all[i].v2) / 3.0;
-  }
+  for (size_t i = 0; i < all.size(); ++i) order[i] = static_cast<int>(i);
   nodes_.reserve(2 * all.size() / kLeafSize + 2);
-  Build(all, centroids, order, 0, static_cast<int>(order.size()));
+  Build(all, order, 0, static_cast<int>(order.size()));
   tris_.reserve(all.size());
   for (int i : order) tris_.push_back(all[i]);
 }
 
-int CapsuleMeshCollider::Build(const std::vector<Tri>& all, const std::vector<Vector3d>& centroids,
-                               std::vector<int>& order, int begin, int end) {
+int CapsuleMeshCollider::Build(const std::vector<Tri>& all, std::vector<int>& order, int begin, int end) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
   Vector3d lo = Vector3d::Constant(INFINITY), hi = Vector3d::Constant(-INFINITY);
-  Vector3d clo = lo, chi = hi;  // the centroids' bounds choose the split
+  Vector3d clo = lo, chi = hi;  // the centres' bounds choose the split
   for (int i = begin; i < end; ++i) {
     const Tri& k = all[order[i]];
     lo = lo.cwiseMin(k.v0).cwiseMin(k.v1).cwiseMin(k.v2);
     hi = hi.cwiseMax(k.v0).cwiseMax(k.v1).cwiseMax(k.v2);
-    clo = clo.cwiseMin(centroids[order[i]]);
-    chi = chi.cwiseMax(centroids[order[i]]);
+    clo = clo.cwiseMin(k.centre);
+    chi = chi.cwiseMax(k.centre);
   }
   nodes_[index].lo = lo;
   nodes_[index].hi = hi;
@@ -136,9 +131,9 @@ int CapsuleMeshCollider::Build(const std::vector<Tri>& all, const std::vector<Ve
   (chi - clo).maxCoeff(&axis);
   const int mid = (begin + end) / 2;
   std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                   [&](int x, int y) { return centroids[x][axis] < centroids[y][axis]; });
-  Build(all, centroids, order, begin, mid);
-  const int right = Build(all, centroids, order, mid, end);
+                   [&](int x, int y) { return all[x].centre[axis] < all[y].centre[axis]; });
+  Build(all, order, begin, mid);
+  const int right = Build(all, order, mid, end);
   nodes_[index].first = right;
   return index;
 }
@@ -301,7 +296,7 @@ int CapsuleMeshCollider::Collide(const Vector3d& a, const Vector3d& b, double r,
       if (lb >= pend[worst].lb) return true;
       pend[worst] = pend[--np];
     }
-    pend[np++] = Pending{lb, nr.da, nr.db, nr.f_min, nr.tri, bin_of(nr.s_centre)};
+    pend[np++] = Pending{nr, lb, bin_of(nr.s_centre)};
     return true;
   });
   if (np == 0) return 0;
@@ -320,17 +315,17 @@ int CapsuleMeshCollider::Collide(const Vector3d& a, const Vector3d& b, double r,
     const Pending& p = pend[j];
     Candidate& slot = best[p.bin];
     if (p.lb >= slot.gap) continue;
-    const Tri& k = tris_[p.tri];
+    const Tri& k = tris_[p.near.tri];
     Candidate c;
-    if (!(p.f_min < 0.0 && Behind(k, a, d, p.da, p.db, r, &c))) {
-      Closest(k, a, b, p.da, p.db, &c);
+    if (!(p.near.f_min < 0.0 && Behind(k, a, d, p.near.da, p.near.db, r, &c))) {
+      Closest(k, a, b, p.near.da, p.near.db, &c);
       // in front of the face where closest; behind it but not over it: the
       // neighbour the axis is behind gives the contact
       if (!(c.d2 > 0.0 && (c.q - c.t).dot(k.n) >= 0.0)) continue;
       c.gap = std::sqrt(c.d2);
     }
     if (c.gap >= slot.gap) continue;
-    c.tri = p.tri;
+    c.tri = p.near.tri;
     slot = c;
   }
   // 3. one contact per stretch, those within merge_m of a deeper one dropped

@@ -79,8 +79,7 @@ class CapsuleMeshCollider {
     int tri;
   };
 
-  int Build(const std::vector<Tri>& all, const std::vector<Eigen::Vector3d>& centroids, std::vector<int>& order,
-            int begin, int end);
+  int Build(const std::vector<Tri>& all, std::vector<int>& order, int begin, int end);
   struct Near {
     double lb;        ///< lower bound of the triangle's distance to the axis, < r
     double da, db;    ///< signed distances of the axis' ends to its plane
@@ -94,11 +93,9 @@ class CapsuleMeshCollider {
   void ForEachNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, Visit&& visit) const;
 
   struct Pending {
-    double lb;      ///< lower bound of the candidate's gap (negative: it may lie behind the plane)
-    double da, db;  ///< signed distances of the axis' ends to its plane
-    double f_min;   ///< the lowest signed plane distance along the triangle's stretch of the axis
-    int tri;
-    int bin;        ///< the stretch of the axis its centre lies along
+    Near near;
+    double lb;  ///< lower bound of the candidate's gap (negative: it may lie behind the plane)
+    int bin;    ///< the stretch of the axis its centre lies along
   };
 
   /// Closest points of the axis a-b and triangle k (da, db: the ends'

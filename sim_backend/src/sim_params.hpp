@@ -51,7 +51,7 @@ struct SimParams {
   /// called only when the mesh's own tree (CapsuleMeshCollider) finds a
   /// triangle within the radius. "tactex": CapsuleMeshCollider's contacts
   /// (exact distances, at most three spread contacts): 12 % less physics on
-  /// the receiver bench, but the receivers' coverage 4-6 points lower
+  /// the receiver bench, but the receivers' coverage 4-8 points lower
   /// (docs/BENCHMARKS.md, docs/RESULTS.md), so not the default.
   std::string capsule_mesh_collider = "ode";
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other

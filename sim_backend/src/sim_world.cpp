@@ -37,6 +37,7 @@ SimWorld::SimWorld(std::shared_ptr<const hal::HandDescription> hand, std::shared
     throw std::invalid_argument("BackendConfig.control_period_s must be in (0, 10] s");
   params_.Validate();
   dt_ = control_period_s / params_.substeps;
+  own_capsule_contacts_ = params_.capsule_mesh_collider == "tactex";
   world_ = dWorldCreate();
   robot_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
@@ -181,7 +182,7 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
   if (mesh && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
   const bool capsule = mesh && (dGeomGetClass(o1) == dCapsuleClass || dGeomGetClass(o2) == dCapsuleClass);
   int n = 0;
-  if (capsule && params_.capsule_mesh_collider == "tactex") {
+  if (capsule && own_capsule_contacts_) {
     n = CollideCapsuleMesh(o1, o2, static_cast<int>(contact_buf_.size()));
   } else {
     // ODE's capsule-trimesh collider walks its tree even when nothing is
@@ -231,7 +232,7 @@ int SimWorld::CollideCapsuleMesh(dGeomID o1, dGeomID o2, int max_contacts) {
   CapsuleAxis(first ? o1 : o2, &a, &b, &radius);
   MeshContact found[3];
   const int n = capsule_collider_->Collide(a, b, radius, std::min(max_contacts, 3), params_.mesh_contact_merge_m, found);
-  const Eigen::Isometry3d X_WO = X_OW_.inverse();
+  const Eigen::Isometry3d& X_WO = object_->spec().X_WO;
   for (int i = 0; i < n; ++i) {
     dContactGeom& g = contact_buf_[i].geom;
     const Eigen::Vector3d p = X_WO * found[i].p;

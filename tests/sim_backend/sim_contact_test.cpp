@@ -165,8 +165,7 @@ TEST(FingertipPush, MeshContactsAtTheSameTouchPointBecomeOneJoint) {
 }
 
 // one control period of every RCP moving toward the object's origin at 5 cm/s
-template <class Backend>
-hal::Status PressStep(Backend& b, const hal::ObjectSpec& o) {
+hal::Status PressStep(SimBackend& b, const hal::ObjectSpec& o) {
   hal::CartesianCommand c;
   for (int i = 0; i < static_cast<int>(test::Hand()->rcps().size()); ++i) {
     const Eigen::Vector3d d = o.X_WO.translation() - b.world()->RcpPosition(i);
