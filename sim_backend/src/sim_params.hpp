@@ -19,13 +19,19 @@ struct SimParams {
   // time stepping
   int substeps = 10;              ///< physics steps per control period, [1, 10000]
   std::string solver = "quickstep";  ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
-  int solver_iterations = 20;     ///< dWorldQuickStep iterations (quickstep only), [1, 1000]
+  /// dWorldQuickStep iterations (quickstep only), [1, 1000]. 16 with erp 0.7
+  /// holds the chains as 20 with erp 0.6 did (chain test 2.1 / 4.9 mm against
+  /// 2.2 / 4.8 mm, limit overshoot 0.009 rad both), costs 15 % less physics in
+  /// receiver episodes and explores better (nine scenes x five poses, sets
+  /// A / B / C: 0.929 / 0.920 / 0.924 against 0.911 / 0.913 / 0.909;
+  /// docs/RESULTS.md). 10 faults against a full-effort joint limit.
+  int solver_iterations = 16;
   double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
   bool joint_projection = true;   ///< direct solver: after each substep put every body back onto its
                                   ///< joint chain (poses, velocities from the joint coordinates);
                                   ///< ignored by quickstep
   // constraint softness (world)
-  double erp = 0.6;               ///< joint error reduction parameter, [0, 1]
+  double erp = 0.7;               ///< joint error reduction parameter, [0, 1]
   double cfm = 1e-7;              ///< joint constraint force mixing, [0, 1]
   // contacts
   double contact_erp = 0.2;                  ///< [0, 1]

@@ -276,8 +276,8 @@ namespace {
 // cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
 // receiver_close_horizontal), 2500 steps with the default parameters, five
 // start poses. Each floor is set below the mean this test's own runs really
-// reach (0.936, 0.905, 0.780 and 0.887 since the refinement's outer cell
-// layer, subdivided cells and the direct hull; the scenes through the service differ,
+// reach (0.948, 0.924, 0.856 and 0.913 since the simulation's 16 solver
+// iterations with erp 0.7; the scenes through the service differ,
 // docs/RESULTS.md: the pose's float rounding differs, and one run is a sample
 // of a chaotic process), by about the standard deviation of a five-pose mean
 // (0.03-0.05). Earlier floors: sphere and r3 l9 cylinder 0.76 and 0.66 until
@@ -285,8 +285,10 @@ namespace {
 // until k_cs_perp 3, 0.82 and 0.78 until the speed limits 0.10 / 0.04 m/s and
 // the grid refinement, 0.87 and 0.80 until the large reconfiguration opened
 // the fingers by their joints, 0.87 and 0.83 (receiver 0.80) until the outer
-// cell layer. The long cylinder has a floor since that layer (0.74: its five
-// runs here spread 0.64-0.85).
+// cell layer, 0.90 / 0.87 / 0.74 (long cylinder) / 0.85 (receiver) until the
+// simulation's 16 iterations (reached 0.936 / 0.905 / 0.780 / 0.887). The long
+// cylinder has a floor since that layer (its five runs here now spread
+// 0.80-0.93).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -296,7 +298,7 @@ struct FloorCase {
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.90, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.92, 12};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -304,7 +306,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Receiver() {
-  FloorCase c{"receiver_close_horizontal", {}, 0.85, 19};
+  FloorCase c{"receiver_close_horizontal", {}, 0.88, 19};
   c.object.kind = hal::ObjectSpec::Kind::kMesh;
   c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -322,8 +324,8 @@ FloorCase HorizontalCylinder(const char* name, double length, double floor, int 
   c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return c;
 }
-FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.87, 13); }
-FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.74, 25); }
+FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.89, 13); }
+FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.81, 25); }
 
 class SimExploration : public ::testing::TestWithParam<FloorCase> {};
 
