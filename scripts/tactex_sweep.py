@@ -10,10 +10,10 @@ backend, no DDS; the same estimate and pose as `tactex explore --scene`, so each
 service's run bit for bit) for each scene of models/scenes and each initial TCP standoff, with the
 overrides given (the names a goal's overrides use, see param_overrides.hpp) and the
 simulation options given (sim_backend/README.md), then prints the mean coverage per scene
-and over all runs, the largest number of reconfigurations, the contacts' mean and largest distance
-to the true surface and the mean physics CPU time per control period. One run of a 2500-step
-exploration is a sample of a chaotic process (docs/RESULTS.md): compare parameter sets on
-these means, ideally on two different standoff sets.
+and over all runs, the largest number of reconfigurations, the contacts' mean and largest
+distance to the true surface, the mean Chamfer distance and the mean physics CPU time per
+control period. One run of a 2500-step exploration is a sample of a chaotic process
+(docs/RESULTS.md): compare parameter sets on these means, ideally on two different standoff sets.
 """
 import argparse
 import concurrent.futures as cf
@@ -28,6 +28,7 @@ TOOL_IN_BUILD = os.path.join("services", "exploration", "tactex_explore_scene")
 RUN_LINE = re.compile(r"reconfigurations (\d+) small \+ (\d+) large")
 COVERAGE = re.compile(r"coverage ([\d.]+)")
 MEAN_DIST = re.compile(r"mean dist ([\d.]+) mm")
+CHAMFER = re.compile(r"chamfer ([\d.]+) mm")
 MAX_DIST = re.compile(r"max dist ([\d.]+) mm")
 PHYSICS = re.compile(r"backend Advance: \d+ periods, CPU ([\d.]+) us mean")
 
@@ -75,10 +76,11 @@ def run_one(args, scene, standoff):
     if p.returncode != 0 or cov is None or nr is None:
         sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %
                          (scene, standoff, p.returncode, p.stdout[-300:], p.stderr[-300:]))
-        return scene, standoff, None, None, None, None, None
-    found = [m.search(p.stdout) for m in (MAX_DIST, PHYSICS, MEAN_DIST)]
-    dist, phys, mean_dist = (float(m.group(1)) if m else float("nan") for m in found)
-    return scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2)), dist, phys, mean_dist
+        return scene, standoff, None, None, None, None, None, None
+    found = [m.search(p.stdout) for m in (MAX_DIST, PHYSICS, MEAN_DIST, CHAMFER)]
+    dist, phys, mean_dist, chamfer = (float(m.group(1)) if m else float("nan") for m in found)
+    return (scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2)), dist, phys, mean_dist,
+            chamfer)
 
 
 def main():
@@ -93,18 +95,20 @@ def main():
     for r in ok:
         by_scene.setdefault(r[0], []).append(r)
     # per scene: mean coverage, the runs' mean contact distance to the true
-    # surface and the largest of any run, the mean physics CPU per control
-    # period (runs share the cores with --jobs - 1 others: compare sets run alike)
+    # surface and the largest of any run, the mean Chamfer distance, the mean
+    # physics CPU per control period (runs share the cores with --jobs - 1
+    # others: compare sets run alike)
     for scene, rs in by_scene.items():
-        print("%-36s %.3f  mean dist %4.2f mm  max dist %5.2f mm  physics %4.0f us" %
+        print("%-36s %.3f  mean dist %4.2f mm  max dist %5.2f mm  chamfer %4.2f mm  physics %4.0f us" %
               (scene, statistics.mean(r[2] for r in rs), statistics.mean(r[6] for r in rs),
-               max(r[4] for r in rs), statistics.mean(r[5] for r in rs)))
+               max(r[4] for r in rs), statistics.mean(r[7] for r in rs), statistics.mean(r[5] for r in rs)))
     print("%s: mean coverage %.3f over %d runs (%d failed), max reconfigurations %d, "
-          "mean dist %.2f mm, max dist %.2f mm, physics %.0f us" %
+          "mean dist %.2f mm, max dist %.2f mm, chamfer %.2f mm, physics %.0f us" %
           (args.tag, statistics.mean(r[2] for r in ok) if ok else float("nan"), len(ok),
            len(results) - len(ok), max((r[3] for r in ok), default=0),
            statistics.mean(r[6] for r in ok) if ok else float("nan"),
            max((r[4] for r in ok), default=float("nan")),
+           statistics.mean(r[7] for r in ok) if ok else float("nan"),
            statistics.mean(r[5] for r in ok) if ok else float("nan")))
     return 0 if len(ok) == len(results) else 1
 
