@@ -23,7 +23,9 @@ Status DifferentialIkAdapter::WriteCartesian(const CartesianCommand& cmd) {
   const KinematicsState ks = kin_.Forward(js.position);
   std::vector<RcpVelocityTask> tasks;
   tasks.reserve(cmd.rcps.size());
-  for (const auto& r : cmd.rcps) tasks.push_back({r.rcp, r.v_W, 1.0});
+  // the TCP first, the fingertips in the joint motion that leaves free, the
+  // palm last: the order of the native virtual actuators' strength
+  for (const auto& r : cmd.rcps) tasks.push_back({r.rcp, r.v_W, 1.0, r.rcp == kin_.hand().tcp_rcp() ? 0 : 1});
   PalmOrientationTask palm;
   if (cmd.palm.enabled) {
     // angular velocity turning the palm normal toward the target (IV.F)
@@ -32,7 +34,7 @@ Status DifferentialIkAdapter::WriteCartesian(const CartesianCommand& cmd) {
     const Eigen::Vector3d axis = n.cross(t);
     const double angle = std::atan2(axis.norm(), n.dot(t));
     palm.w_W = axis.norm() > 1e-9 ? Eigen::Vector3d(axis.normalized() * angle * cmd.palm.gain) : Eigen::Vector3d::Zero();
-    palm.weight = 0.05;  // orientation is a weak, superimposed task
+    palm.priority = 2;  // orientation is the weakest task: after the fingertips
   }
   const Eigen::VectorXd qd = kin_.SolveVelocities(ks, tasks, cmd.palm.enabled ? &palm : nullptr, params_);
   JointCommand jc = JointCommand::Uniform(JointCommand::Mode::kVelocity, qd);

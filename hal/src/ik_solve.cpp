@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/SVD>
 
 namespace tactex::hal {
 namespace {
@@ -26,22 +30,52 @@ Eigen::VectorXd Kinematics::SolveVelocities(const KinematicsState& s, const std:
                                             const PalmOrientationTask* palm,
                                             const DifferentialIkParams& params) const {
   const auto& h = *hand_;
-  const int rows = 3 * static_cast<int>(tasks.size()) + (palm ? 3 : 0);
   const int n = h.num_dofs();
-  if (rows == 0) return Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd J(rows, n);
-  Eigen::VectorXd b(rows);
-  int r = 0;
-  for (const auto& t : tasks) {
-    J.middleRows(r, 3) = t.weight * RcpJacobian(s, t.rcp);
-    b.segment(r, 3) = t.weight * t.v_W;
-    r += 3;
+  std::vector<int> levels;  // the priorities present, lowest first
+  for (const auto& t : tasks) levels.push_back(t.priority);
+  if (palm) levels.push_back(palm->priority);
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  if (!levels.empty() && levels.front() < 0)
+    throw std::invalid_argument("SolveVelocities: task priority " + std::to_string(levels.front()) +
+                                " must be >= 0");
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(n);
+  // the joint motion the levels served so far leave free (I at first)
+  Eigen::MatrixXd N = Eigen::MatrixXd::Identity(n, n);
+  for (std::size_t li = 0; li < levels.size(); ++li) {
+    const int level = levels[li];
+    int rows = palm && palm->priority == level ? 3 : 0;
+    for (const auto& t : tasks) rows += t.priority == level ? 3 : 0;
+    Eigen::MatrixXd J(rows, n);
+    Eigen::VectorXd b(rows);
+    int r = 0;
+    for (const auto& t : tasks) {
+      if (t.priority != level) continue;
+      J.middleRows(r, 3) = t.weight * RcpJacobian(s, t.rcp);
+      b.segment(r, 3) = t.weight * t.v_W;
+      r += 3;
+    }
+    if (palm && palm->priority == level) {
+      // pitch and roll only (IV.F): the twist about the palm normal stays
+      // free for the other tasks, as with the simulation's two-axis motor
+      const Eigen::Vector3d nrm = PalmNormal(s);
+      const Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
+      J.middleRows(r, 3) = palm->weight * tilt * AngularJacobian(s, PalmLink(h));
+      b.segment(r, 3) = palm->weight * tilt * palm->w_W;
+    }
+    // this level's tasks, less what the levels before already do, within N
+    const Eigen::MatrixXd JN = J * N;
+    qd += Dls(JN, b - J * qd, params.damping);  // in the range of (J N)^T: inside N
+    if (li + 1 < levels.size()) {
+      // an exact projector (not the damped one: its leaks, amplified by the
+      // next level's damped solve, undid a TCP task), so the next levels
+      // cannot disturb what this one asked for
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(JN, Eigen::ComputeFullV);
+      const Eigen::VectorXd& sv = svd.singularValues();
+      for (int i = 0; i < sv.size() && sv[i] > 1e-9; ++i)
+        N -= svd.matrixV().col(i) * svd.matrixV().col(i).transpose();
+    }
   }
-  if (palm) {
-    J.middleRows(r, 3) = palm->weight * AngularJacobian(s, PalmLink(h));
-    b.segment(r, 3) = palm->weight * palm->w_W;
-  }
-  Eigen::VectorXd qd = Dls(J, b, params.damping);
   // velocity limits: scale the whole vector so the direction is kept
   const Eigen::VectorXd vmax = h.VelocityLimits();
   const double ratio = (qd.cwiseAbs().array() / vmax.array()).maxCoeff();

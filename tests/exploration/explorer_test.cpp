@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iterator>
 #include <ostream>
+#include <random>
 #include <string>
 #include <thread>
 
@@ -70,12 +71,8 @@ class StubExploration : public ::testing::Test {
 TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   ExplorationParams p;
   p.termination.max_steps = 600;
-  // The kinematic stub has no sliding contact physics: with the sim-tuned
-  // d_min (1.5 cm) its hand stalls in front of the sphere after the first
-  // touch (2 contacts in 600 steps; 1.6-1.8 cm the same). This test checks
-  // the plumbing (contacts on the surface, observers, termination), so it
-  // uses the former 2.2 cm. See the sim floor test for the defaults.
-  p.field.d_min = 0.022;
+  // the defaults since the prioritised IK (before, the stub's hand stalled in
+  // front of the sphere after its first touch unless d_min was 2.2 cm)
   const ObjectEstimate estimate = EstimateFromObject(object_);
   Explorer ex(*hw_, p, estimate);
   Recorder rec;
@@ -123,6 +120,39 @@ TEST_F(StubExploration, CancelEndsTheRunCleanlyWithWhatItHas) {
   EXPECT_EQ(ex.result().steps, 30);
   EXPECT_TRUE(ex.Step().finished);  // stays finished, does nothing
   EXPECT_EQ(hw_->state(), hal::HardwareHandle::State::kActive);
+}
+
+// The stub has no Cartesian capability: the explorer drives its joints by
+// the prioritised differential IK (TCP, then fingertips, then the palm's
+// tilt). With the default parameters that explores the sphere nearly as the
+// simulation does (the sphere_r50_close scene: 0.965 on the stub, 0.954 in
+// the simulation; this test's placement 0.997); on one level the
+// fingertips held the TCP back (the scene: 0.658).
+class CentredSphere : public hal::GroundTruthInterface {
+ public:
+  CentredSphere(const Eigen::Vector3d& c, double r) : c_(c), r_(r) {}
+  double DistanceToSurface(const Eigen::Vector3d& p) const override { return std::abs((p - c_).norm() - r_); }
+  std::vector<Eigen::Vector3d> SampleSurface(int n, unsigned seed) const override {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g;
+    std::vector<Eigen::Vector3d> s;
+    for (int i = 0; i < n; ++i) s.push_back(c_ + r_ * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
+    return s;
+  }
+
+ private:
+  Eigen::Vector3d c_;
+  double r_;
+};
+
+TEST_F(StubExploration, DefaultParametersCoverTheSphereThroughTheJointOnlyIk) {
+  ExplorationParams p;
+  Explorer ex(*hw_, p, EstimateFromObject(object_));
+  ASSERT_TRUE(ex.Run().ok());
+  const CloudQuality q = EvaluateCloud(ex.result().cloud, CentredSphere(object_.X_WO.translation(), 0.05));
+  std::printf("stub, default parameters, 2500 steps: %zu contacts, coverage %.3f\n", ex.result().cloud.size(),
+              q.coverage);
+  EXPECT_GE(q.coverage, 0.95);  // measured 0.997
 }
 
 TEST_F(StubExploration, ContactTargetTerminates) {

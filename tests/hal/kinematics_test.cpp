@@ -80,6 +80,65 @@ TEST_F(KinematicsTest, DifferentialIkStopsAtPositionLimits) {
   EXPECT_LE(qd[dof], 0.0);
 }
 
+// The exploration's pattern on a joint-only hand: the TCP moves while the
+// fingertips ask to hold still in the world. On one level the fingertips'
+// 15 rows outvote the TCP's 3 (35 % of the TCP velocity, measured); with the
+// TCP first they move on the hand instead.
+TEST_F(KinematicsTest, AFirstPriorityTcpTaskIsRealisedAgainstConflictingFingertips) {
+  const KinematicsState s = kin_.Forward(hand_->home_q());
+  const int tcp = hand_->tcp_rcp();
+  const Eigen::Vector3d v(0.03, 0.0, 0.0);
+  auto solve = [&](int finger_priority) {
+    std::vector<RcpVelocityTask> tasks;
+    for (int r = 0; r < static_cast<int>(hand_->rcps().size()); ++r)
+      if (r != tcp) tasks.push_back({r, Eigen::Vector3d::Zero(), 1.5, finger_priority});
+    tasks.push_back({tcp, v, 1.0, 0});
+    return Eigen::Vector3d(kin_.RcpJacobian(s, tcp) * kin_.SolveVelocities(s, tasks, nullptr, {}));
+  };
+  EXPECT_LT((solve(1) - v).norm(), 0.05 * v.norm());
+  EXPECT_LT(solve(0).x(), 0.5 * v.x());
+}
+
+TEST_F(KinematicsTest, ASecondPriorityFingertipTaskUsesWhatTheTcpLeavesFree) {
+  const KinematicsState s = kin_.Forward(hand_->home_q());
+  const int tcp = hand_->tcp_rcp(), index = hand_->FindRcp("index_tip");
+  // a fingertip velocity its own finger joints can make (the index flexing)
+  const int dof = hand_->joints()[hand_->FindJoint("index_j1")].dof_index;
+  const Eigen::Vector3d v_rel = 0.5 * kin_.RcpJacobian(s, index).col(dof);
+  const Eigen::Vector3d v_tcp(0.0, 0.02, 0.0);
+  // the TCP's motion carries the fingertip: ask for both together
+  const Eigen::Vector3d v_index = v_rel + kin_.RcpJacobian(s, index) *
+                                              kin_.SolveVelocities(s, {{tcp, v_tcp, 1.0, 0}}, nullptr, {});
+  const Eigen::VectorXd qd = kin_.SolveVelocities(s, {{tcp, v_tcp, 1.0, 0}, {index, v_index, 1.0, 1}}, nullptr, {});
+  EXPECT_LT((kin_.RcpJacobian(s, tcp) * qd - v_tcp).norm(), 0.05 * v_tcp.norm());
+  EXPECT_LT((kin_.RcpJacobian(s, index) * qd - v_index).norm(), 0.1 * v_index.norm());
+}
+
+TEST_F(KinematicsTest, ThePalmTaskTiltsThePalmAndLeavesItsTwistFree) {
+  const KinematicsState s = kin_.Forward(hand_->home_q());
+  const Eigen::Vector3d n = kin_.PalmNormal(s);
+  const Eigen::Vector3d tilt = 0.2 * n.unitOrthogonal();
+  int palm_link = hand_->rcps()[hand_->tcp_rcp()].link;
+  for (const auto& p : hand_->pads())
+    if (p.is_palm) {
+      palm_link = p.link;
+      break;
+    }
+  const Eigen::MatrixXd Jw = kin_.AngularJacobian(s, palm_link);
+  PalmOrientationTask palm;
+  palm.w_W = tilt + 0.3 * n;  // the twist part is not asked for
+  const Eigen::Vector3d w = Jw * kin_.SolveVelocities(s, {}, &palm, {});
+  EXPECT_LT((w - w.dot(n) * n - tilt).norm(), 0.05 * tilt.norm());
+  palm.w_W = 0.3 * n;
+  EXPECT_LT((Jw * kin_.SolveVelocities(s, {}, &palm, {})).norm(), 1e-9);
+}
+
+TEST_F(KinematicsTest, ANegativeTaskPriorityIsRefused) {
+  const KinematicsState s = kin_.Forward(hand_->home_q());
+  EXPECT_THROW(kin_.SolveVelocities(s, {{hand_->tcp_rcp(), Eigen::Vector3d::Zero(), 1.0, -1}}, nullptr, {}),
+               std::invalid_argument);
+}
+
 TEST_F(KinematicsTest, PoseIkReachesATcpTargetAndPalmDirection) {
   const KinematicsState home = kin_.Forward(hand_->home_q());
   const Eigen::Vector3d target = kin_.RcpPosition(home, hand_->tcp_rcp()) + Eigen::Vector3d(-0.03, 0.05, -0.05);

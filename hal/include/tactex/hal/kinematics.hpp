@@ -22,13 +22,20 @@ struct KinematicsState {
 struct RcpVelocityTask {
   int rcp = -1;                                    ///< index into HandDescription::rcps()
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();   ///< desired RCP velocity in world [m/s]
-  double weight = 1.0;
+  double weight = 1.0;                             ///< within its priority level
+  /// 0 is served first; a task of a higher level acts only in the joint
+  /// motion the lower levels leave free (their null space), as an arm that
+  /// carries the hand and fingers that move on it.
+  int priority = 0;
 };
 
-/// Angular-velocity task for the palm (paper IV.F).
+/// Angular-velocity task for the palm (paper IV.F): its pitch and roll, the
+/// components perpendicular to the palm normal; the twist about the normal is
+/// left to the other tasks.
 struct PalmOrientationTask {
   Eigen::Vector3d w_W = Eigen::Vector3d::Zero();  ///< desired palm angular velocity [rad/s]
-  double weight = 1.0;
+  double weight = 1.0;                            ///< within its priority level
+  int priority = 0;                               ///< as RcpVelocityTask::priority
 };
 
 struct DifferentialIkParams {
@@ -62,8 +69,10 @@ class Kinematics {
   /// Pose of a pad frame in world.
   Eigen::Isometry3d PadPose(const KinematicsState& s, int pad) const;
 
-  /// Joint velocities that best realise the tasks (weighted DLS), scaled so
-  /// that no velocity limit is exceeded and q + qd*dt stays within limits.
+  /// Joint velocities that best realise the tasks (weighted DLS per priority
+  /// level, each level in the null space of the ones before), scaled so that
+  /// no velocity limit is exceeded and q + qd*dt stays within limits.
+  /// Throws std::invalid_argument for a negative priority.
   Eigen::VectorXd SolveVelocities(const KinematicsState& s,
                                   const std::vector<RcpVelocityTask>& tasks,
                                   const PalmOrientationTask* palm,
