@@ -1,6 +1,7 @@
 add_library(tactex_hal SHARED
   src/status.cpp
   src/object_spec.cpp
+  src/analytic_ground_truth.cpp
   src/urdf_parser.cpp
   src/hand_description.cpp
   src/kinematics.cpp

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Mean coverage of one parameter set over every shipped scene and several start poses.
 
-usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML]
+usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML] [--backend sim|stub]
                        [--standoffs 0.054,0.057,...] [--jobs J] [--steps N] [--tag TAG]
                        [--scenes NAME,...] [--build DIR]
 
@@ -36,7 +36,10 @@ PHYSICS = re.compile(r"backend Advance: \d+ periods, CPU ([\d.]+) us mean")
 def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--params", default="", help="overrides by dotted name, comma-separated")
-    ap.add_argument("--sim-options", default="", help="ODE backend options (YAML flow map)")
+    ap.add_argument("--sim-options", default="", help="backend options (YAML flow map)")
+    ap.add_argument("--backend", default="sim", choices=["sim", "stub"],
+                    help="sim (ODE) or stub (kinematic, analytic objects only; give --sim-options "
+                         "\"{time_scale: 0}\" to run it unpaced)")
     ap.add_argument("--standoffs", default="0.054,0.057,0.060,0.063,0.066",
                     help="initial TCP standoffs [m], comma-separated")
     ap.add_argument("--jobs", type=int, default=2)
@@ -71,7 +74,7 @@ def scenes():
 def run_one(args, scene, standoff):
     params = "init.standoff=%g" % standoff + ("," + args.params if args.params else "")
     env = dict(os.environ, TACTEX_PARAMS=params, TACTEX_SIM_OPTIONS=args.sim_options)
-    p = subprocess.run([args.tool, scene, str(args.steps)], env=env, capture_output=True, text=True)
+    p = subprocess.run([args.tool, scene, str(args.steps), args.backend], env=env, capture_output=True, text=True)
     cov, nr = COVERAGE.search(p.stdout), RUN_LINE.search(p.stdout)
     if p.returncode != 0 or cov is None or nr is None:
         sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "stub_options.hpp"
+#include "tactex/hal/analytic_ground_truth.hpp"
 #include "tactex/hal/backend.hpp"
 #include "tactex/hal/kinematics.hpp"
 
@@ -37,6 +38,8 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
     hand_ = config.hand;
     kin_ = std::make_unique<Kinematics>(hand_);
     object_ = config.object;
+    // the virtual object's exact surface, for evaluation only
+    truth_ = object_ ? std::make_unique<AnalyticGroundTruth>(*object_) : nullptr;
     period_ = config.control_period_s;
     return ResolveFaults();
   }
@@ -74,6 +77,7 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   double Now() const override { return cycle_ * period_; }
   JointInterface* joints() override { return this; }
   TactileInterface* pads() override { return this; }
+  const GroundTruthInterface* ground_truth() const override { return truth_.get(); }
 
   Status ReadJoints(JointState* out) override {
     out->position = q_;
@@ -140,6 +144,7 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   std::shared_ptr<const HandDescription> hand_;
   std::unique_ptr<Kinematics> kin_;
   std::optional<ObjectSpec> object_;
+  std::unique_ptr<AnalyticGroundTruth> truth_;
   double period_ = 0.04;
   Eigen::VectorXd q_, qd_, target_;
   std::vector<JointCommand::Mode> mode_;

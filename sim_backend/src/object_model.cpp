@@ -6,56 +6,12 @@
 #include <random>
 #include <stdexcept>
 
+#include "tactex/hal/analytic_ground_truth.hpp"
+
 namespace tactex::sim {
 namespace {
 
 using Kind = hal::ObjectSpec::Kind;
-
-Eigen::Vector3d UnitVector(std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::Vector3d v;
-  do v = Eigen::Vector3d(g(rng), g(rng), g(rng));
-  while (v.norm() < 1e-9);
-  return v.normalized();
-}
-
-// uniform point on a disc of radius r in the xy plane at height z
-Eigen::Vector3d DiscPoint(std::mt19937& rng, double r, double z) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  double rho = r * std::sqrt(u(rng)), phi = 2.0 * M_PI * u(rng);
-  return {rho * std::cos(phi), rho * std::sin(phi), z};
-}
-
-Eigen::Vector3d Sidepoint(std::mt19937& rng, double r, double len) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  double phi = 2.0 * M_PI * u(rng);
-  return {r * std::cos(phi), r * std::sin(phi), (u(rng) - 0.5) * len};
-}
-
-Eigen::Vector3d BoxPoint(std::mt19937& rng, const Eigen::Vector3d& s) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double a[3] = {s.y() * s.z(), s.x() * s.z(), s.x() * s.y()};
-  double pick = u(rng) * (a[0] + a[1] + a[2]);
-  int axis = pick < a[0] ? 0 : (pick < a[0] + a[1] ? 1 : 2);
-  Eigen::Vector3d p((u(rng) - 0.5) * s.x(), (u(rng) - 0.5) * s.y(), (u(rng) - 0.5) * s.z());
-  p[axis] = (u(rng) < 0.5 ? -0.5 : 0.5) * s[axis];
-  return p;
-}
-
-Eigen::Vector3d CylinderPoint(std::mt19937& rng, double r, double len) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  double side = 2.0 * M_PI * r * len, caps = 2.0 * M_PI * r * r;
-  if (u(rng) * (side + caps) < side) return Sidepoint(rng, r, len);
-  return DiscPoint(rng, r, (u(rng) < 0.5 ? -0.5 : 0.5) * len);
-}
-
-Eigen::Vector3d CapsulePoint(std::mt19937& rng, double r, double len) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  double side = 2.0 * M_PI * r * len, caps = 4.0 * M_PI * r * r;
-  if (u(rng) * (side + caps) < side) return Sidepoint(rng, r, len);
-  Eigen::Vector3d d = UnitVector(rng);
-  return r * d + Eigen::Vector3d(0, 0, (d.z() >= 0 ? 0.5 : -0.5) * len);
-}
 
 }  // namespace
 
@@ -121,10 +77,10 @@ std::vector<Eigen::Vector3d> ObjectModel::SampleSurface(int n, unsigned seed) co
   for (int i = 0; i < n; ++i) {
     Eigen::Vector3d p_O = Eigen::Vector3d::Zero();
     switch (spec_.kind) {
-      case Kind::kSphere: p_O = spec_.radius * UnitVector(rng); break;
-      case Kind::kBox: p_O = BoxPoint(rng, spec_.size); break;
-      case Kind::kCylinder: p_O = CylinderPoint(rng, spec_.radius, spec_.length); break;
-      case Kind::kCapsule: p_O = CapsulePoint(rng, spec_.radius, spec_.length); break;
+      case Kind::kSphere:
+      case Kind::kBox:
+      case Kind::kCylinder:
+      case Kind::kCapsule: p_O = hal::SampleAnalyticSurfacePoint(spec_, rng); break;
       case Kind::kMesh: {
         // triangle by area, then uniform barycentric
         double pick = u(rng) * area_cdf_.back();

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <iterator>
 #include <ostream>
-#include <random>
 #include <string>
 #include <thread>
 
@@ -126,33 +125,17 @@ TEST_F(StubExploration, CancelEndsTheRunCleanlyWithWhatItHas) {
 // the prioritised differential IK (TCP, then fingertips, then the palm's
 // tilt). With the default parameters that explores the sphere nearly as the
 // simulation does (the sphere_r50_close scene: 0.965 on the stub, 0.954 in
-// the simulation; this test's placement 0.997); on one level the
+// the simulation; this test's placement 0.996); on one level the
 // fingertips held the TCP back (the scene: 0.658).
-class CentredSphere : public hal::GroundTruthInterface {
- public:
-  CentredSphere(const Eigen::Vector3d& c, double r) : c_(c), r_(r) {}
-  double DistanceToSurface(const Eigen::Vector3d& p) const override { return std::abs((p - c_).norm() - r_); }
-  std::vector<Eigen::Vector3d> SampleSurface(int n, unsigned seed) const override {
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> g;
-    std::vector<Eigen::Vector3d> s;
-    for (int i = 0; i < n; ++i) s.push_back(c_ + r_ * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
-    return s;
-  }
-
- private:
-  Eigen::Vector3d c_;
-  double r_;
-};
-
 TEST_F(StubExploration, DefaultParametersCoverTheSphereThroughTheJointOnlyIk) {
   ExplorationParams p;
   Explorer ex(*hw_, p, EstimateFromObject(object_));
   ASSERT_TRUE(ex.Run().ok());
-  const CloudQuality q = EvaluateCloud(ex.result().cloud, CentredSphere(object_.X_WO.translation(), 0.05));
+  ASSERT_NE(hw_->ground_truth(), nullptr);  // the stub's virtual sphere, exactly
+  const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw_->ground_truth());
   std::printf("stub, default parameters, 2500 steps: %zu contacts, coverage %.3f\n", ex.result().cloud.size(),
               q.coverage);
-  EXPECT_GE(q.coverage, 0.95);  // measured 0.997
+  EXPECT_GE(q.coverage, 0.95);  // measured 0.996
 }
 
 TEST_F(StubExploration, ContactTargetTerminates) {
