@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/SVD>
+#include <Eigen/QR>
 
 namespace tactex::hal {
 namespace {
@@ -70,10 +70,11 @@ Eigen::VectorXd Kinematics::SolveVelocities(const KinematicsState& s, const std:
       // an exact projector (not the damped one: its leaks, amplified by the
       // next level's damped solve, undid a TCP task), so the next levels
       // cannot disturb what this one asked for
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(JN, Eigen::ComputeFullV);
-      const Eigen::VectorXd& sv = svd.singularValues();
-      for (int i = 0; i < sv.size() && sv[i] > 1e-9; ++i)
-        N -= svd.matrixV().col(i) * svd.matrixV().col(i).transpose();
+      // an orthonormal basis of JN's row space (rank-revealing QR of its transpose)
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(JN.transpose());
+      qr.setThreshold(1e-9);
+      const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, qr.rank());
+      N -= Q * Q.transpose();
     }
   }
   // velocity limits: scale the whole vector so the direction is kept

@@ -31,6 +31,7 @@ if(TACTEX_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(tactex_bench_exploration bench/bench_exploration.cpp)
   target_link_libraries(tactex_bench_exploration PRIVATE tactex::exploration benchmark::benchmark)
+  target_compile_definitions(tactex_bench_exploration PRIVATE TACTEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
 # tuning / evaluation tool over the scenes library (not installed)

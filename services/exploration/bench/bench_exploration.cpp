@@ -1,11 +1,15 @@
 // Cost of one exploration control update (source bookkeeping, clustering,
-// gradients for all RCPs, hull normals) as contacts pile up on a sphere.
+// gradients for all RCPs, hull normals) as contacts pile up on a sphere, and
+// of the joint-only hands' differential IK.
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "tactex/exploration/control_core.hpp"
+#include "tactex/hal/kinematics.hpp"
 
 namespace tactex::exploration {
 namespace {
@@ -103,6 +107,27 @@ void BM_HullNormal(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(EstimateContactNormal(pc, nb, pc));
 }
 
+// the explorer's joint-velocity command for a joint-only hand (IK only):
+// five fingertips, the TCP and the palm's tilt, ranked (arg 1: TCP, then
+// fingertips, then palm, as the explorer does) or on one level (arg 0)
+void BM_JointIk(benchmark::State& state) {
+  const auto hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
+  const hal::Kinematics kin(hand);
+  const hal::KinematicsState ks = kin.Forward(hand->home_q());
+  const bool ranked = state.range(0) != 0;
+  std::vector<hal::RcpVelocityTask> tasks;
+  for (int r = 0; r < static_cast<int>(hand->rcps().size()); ++r) {
+    const bool tcp = r == hand->tcp_rcp();
+    tasks.push_back({r, Eigen::Vector3d(0.01 * r, 0.03, -0.02), 1.0, ranked && !tcp ? 1 : 0});
+  }
+  hal::PalmOrientationTask palm;
+  palm.w_W = Eigen::Vector3d(0.2, 0.1, 0.0);
+  palm.priority = ranked ? 2 : 0;
+  const hal::DifferentialIkParams p;
+  for (auto _ : state) benchmark::DoNotOptimize(kin.SolveVelocities(ks, tasks, &palm, p));
+}
+
+BENCHMARK(BM_JointIk)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HullNormal)->Arg(8)->Arg(16)->Arg(24)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlUpdate_Window)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlUpdate_Analytic)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);

@@ -147,7 +147,7 @@ hal::JointCommand Explorer::Io::JointVelocityCommand(const hal::Kinematics& kin,
   // (30 N), the fingertips in the joint motion that leaves free, the palm's
   // pitch and roll in what is left (its 3 N m give way to the fingertips'
   // lever). The stub's six analytic scenes, five start poses: mean coverage
-  // 0.964 (all on one level, the TCP weighted 2: 0.617)
+  // 0.959 (all on one level, the TCP weighted 2: 0.617)
   std::vector<hal::RcpVelocityTask> tasks;
   for (std::size_t i = 0; i < finger_rcps.size(); ++i)
     tasks.push_back({finger_rcps[i], out.v_rcp_W[i], params.velocity.finger_weights[i] + 0.5, 1});
