@@ -183,9 +183,12 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
             << result->attractive_remaining << " (grid " << result->attractive_initial << ", plus refined), "
             << "reconfigurations " << result->reconfigurations_small << " small " << result->reconfigurations_large
             << " large, " << result->wall_time_s << " s\n";
-  if (result->has_quality)
-    std::cout << "coverage(5 mm) " << result->coverage_5mm << ", mean error " << result->mean_error_mm
-              << " mm, chamfer " << result->chamfer_mm << " mm\n";
+  if (result->has_quality) {
+    char line[160];
+    std::snprintf(line, sizeof line, "coverage(5 mm) %.4f, mean error %.2f mm, chamfer %.2f mm\n",
+                  result->coverage_5mm, result->mean_error_mm, result->chamfer_mm);
+    std::cout << line;
+  }
   std::cout << "outputs written to " << std::filesystem::absolute(out_dir).string() << "/\n";
   for (const auto& f : files) std::cout << "  " << f << "\n";
   if (service) service->Stop();
