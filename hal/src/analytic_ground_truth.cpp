@@ -72,7 +72,8 @@ Eigen::Vector3d SampleAnalyticSurfacePoint(const ObjectSpec& o, std::mt19937& rn
 AnalyticGroundTruth::AnalyticGroundTruth(const ObjectSpec& o) : o_(o) {
   o_.Validate();
   if (o_.kind == Kind::kMesh)
-    throw std::invalid_argument("AnalyticGroundTruth: object kind 'mesh' has no analytic form (sphere, box, cylinder, capsule)");
+    throw std::invalid_argument(
+        "AnalyticGroundTruth: object kind 'mesh' has no analytic form (sphere, box, cylinder, capsule)");
 }
 
 double AnalyticGroundTruth::DistanceToSurface(const Eigen::Vector3d& p_W) const {
