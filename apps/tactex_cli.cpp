@@ -1,5 +1,5 @@
 // tactex: client CLI of the exploration service.
-//   tactex explore [--local [--backend NAME] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
+//   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
 //   tactex status GOAL_ID | cancel (GOAL_ID | --all --client ID) | list | scenes
 #include <unistd.h>
 
@@ -76,10 +76,19 @@ class ProgressBar {
   std::chrono::steady_clock::time_point drawn_{};
 };
 
-int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::string& backend,
-            const std::string& config_file, int steps, const std::string& out_dir,
-            const std::vector<std::string>& params, double timeout_s, bool verbose, const std::string& strategy,
-            bool quiet) {
+// the service `explore --local` runs in this process
+struct LocalService {
+  bool enabled = false;
+  std::string backend = "sim";
+  std::string config_file;      ///< service YAML, empty = defaults
+  std::string backend_options;  ///< YAML, replaces the config's backend options when given
+  bool verbose = false;
+};
+
+int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
+            const std::string& out_dir, const std::vector<std::string>& params, double timeout_s,
+            const std::string& strategy, bool quiet) {
+  const bool local = ls.enabled;
   dds::GoalSpec goal = cli::MakeGoal(obj);
   goal.max_steps = steps;
   exploration::Strategy strat = exploration::Strategy::kPotentialField;
@@ -96,14 +105,15 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, bool local, const std::
   std::unique_ptr<dds::ExplorationService> service;
   if (local) {
     dds::ServiceConfig cfg;
-    if (!config_file.empty()) cfg = dds::LoadServiceConfig(config_file);
-    cfg.backend = backend;
+    if (!ls.config_file.empty()) cfg = dds::LoadServiceConfig(ls.config_file);
+    cfg.backend = ls.backend;
+    if (!ls.backend_options.empty()) cfg.backend_options_yaml = ls.backend_options;
     cfg.domain_id = c.domain;
     cfg.service_name = "local-" + std::to_string(getpid());
     if (!c.qos.empty()) cfg.qos_profile_file = c.qos;
     conn.service = cfg.service_name;
     service = std::make_unique<dds::ExplorationService>(
-        cfg, verbose ? dds::ExplorationService::LogFn([](const std::string& s) { std::cerr << s << "\n"; })
+        cfg, ls.verbose ? dds::ExplorationService::LogFn([](const std::string& s) { std::cerr << s << "\n"; })
                      : dds::ExplorationService::LogFn());
     service->Start();
     if (steps <= 0) goal.max_steps = cfg.default_steps;
@@ -256,14 +266,17 @@ int main(int argc, char** argv) {
   auto* explore = app.add_subcommand("explore", "send an exploration goal and write its outputs");
   add_common(explore);
   cli::ObjectArgs obj;
-  bool local = false;
-  std::string backend = "sim", config_file, out_dir;
+  LocalService ls;
+  std::string out_dir;
   int steps = 0;
   double timeout_s = 3600;
   std::vector<std::string> params;
-  explore->add_flag("--local", local, "run a service in this process");
-  explore->add_option("--backend", backend, "backend of the --local service (sim, stub)");
-  explore->add_option("--config", config_file, "service config of the --local service")->check(CLI::ExistingFile);
+  explore->add_flag("--local", ls.enabled, "run a service in this process");
+  explore->add_option("--backend", ls.backend, "backend of the --local service (sim, stub)");
+  explore->add_option("--config", ls.config_file, "service config of the --local service")->check(CLI::ExistingFile);
+  explore->add_option("--backend-options", ls.backend_options,
+                      "backend options of the --local service as YAML, e.g. '{time_scale: 0}' (stub) or "
+                      "'{solver_iterations: 20}' (sim)");
   auto* scene_opt = explore->add_option("--scene", obj.scene, "shipped scene name (tactex scenes) or scene file");
   auto* object_opt = explore->add_option("--object", obj.kind, "object kind")
       ->check(CLI::IsMember({"sphere", "cylinder", "box", "capsule", "mesh"}));
@@ -277,9 +290,9 @@ int main(int argc, char** argv) {
   explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE");
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
   explore->add_option("--out", out_dir, "output folder")->required();
-  bool verbose = false, quiet = false;
+  bool quiet = false;
   std::string strategy = "field";
-  explore->add_flag("--verbose", verbose, "log the --local service");
+  explore->add_flag("--verbose", ls.verbose, "log the --local service");
   explore->add_flag("--quiet", quiet, "no live progress bar");
   explore->add_option("--strategy", strategy, "field (the paper's potential field, default) or naive (baseline)")
       ->check(CLI::IsMember({"field", "naive"}));
@@ -307,8 +320,9 @@ int main(int argc, char** argv) {
   try {
     if (*explore) {
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
-      return Explore(c, obj, local, backend, config_file, steps, out_dir, params, timeout_s, verbose, strategy,
-                     quiet);
+      if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))
+        throw std::invalid_argument("--backend-options and --config configure the --local service: give --local");
+      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet);
     }
     if (*status) return Status(c, goal_id);
     if (*cancel) {

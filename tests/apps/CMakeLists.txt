@@ -20,6 +20,18 @@ add_test(NAME apps.explore_stub_writes_every_output
           --out ${CMAKE_BINARY_DIR}/stub_run)
 set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES
   PASS_REGULAR_EXPRESSION "final state: SUCCEEDED.*report.json" TIMEOUT 300)
+# the stub unpaced through --backend-options: its full run reports the
+# coverage of its virtual sphere (0.962 measured)
+add_test(NAME apps.explore_stub_unpaced_reports_its_coverage
+  COMMAND ${_tactex} explore --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close
+          --quiet --out ${CMAKE_BINARY_DIR}/stub_unpaced)
+set_tests_properties(apps.explore_stub_unpaced_reports_its_coverage PROPERTIES
+  PASS_REGULAR_EXPRESSION "2500 steps.*coverage\\(5 mm\\) 0\\.9[0-9]" TIMEOUT 120)
+add_test(NAME apps.explore_rejects_bad_backend_options
+  COMMAND ${_tactex} explore --local --backend stub --backend-options "{time_scale: -1}" --scene sphere_r50_close
+          --quiet --out ${CMAKE_BINARY_DIR}/bad_backend_options)
+set_tests_properties(apps.explore_rejects_bad_backend_options PROPERTIES
+  PASS_REGULAR_EXPRESSION "time_scale' = -1.0* outside \\[0, 100\\]")
 add_test(NAME apps.experiments_smoke
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_smoke_test.py ${CMAKE_SOURCE_DIR} ${_tactex})
 set_tests_properties(apps.experiments_smoke PROPERTIES TIMEOUT 600)
