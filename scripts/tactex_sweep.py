@@ -16,6 +16,7 @@ control period. One run of a 2500-step exploration is a sample of a chaotic proc
 (docs/RESULTS.md): compare parameter sets on these means, ideally on two different standoff sets.
 """
 import argparse
+import collections
 import concurrent.futures as cf
 import os
 import re
@@ -31,6 +32,8 @@ MEAN_DIST = re.compile(r"mean dist ([\d.]+) mm")
 CHAMFER = re.compile(r"chamfer ([\d.]+) mm")
 MAX_DIST = re.compile(r"max dist ([\d.]+) mm")
 PHYSICS = re.compile(r"backend Advance: \d+ periods, CPU ([\d.]+) us mean")
+# one run's figures (None for a failed run); distances in mm, physics in us per period
+Run = collections.namedtuple("Run", "scene standoff coverage reconfigurations mean_dist max_dist chamfer physics")
 
 
 def parse_args():
@@ -79,11 +82,14 @@ def run_one(args, scene, standoff):
     if p.returncode != 0 or cov is None or nr is None:
         sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %
                          (scene, standoff, p.returncode, p.stdout[-300:], p.stderr[-300:]))
-        return scene, standoff, None, None, None, None, None, None
-    found = [m.search(p.stdout) for m in (MAX_DIST, PHYSICS, MEAN_DIST, CHAMFER)]
-    dist, phys, mean_dist, chamfer = (float(m.group(1)) if m else float("nan") for m in found)
-    return (scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2)), dist, phys, mean_dist,
-            chamfer)
+        return Run(scene, standoff, None, None, None, None, None, None)
+    figure = [float(m.group(1)) if m else float("nan")
+              for m in (rx.search(p.stdout) for rx in (MEAN_DIST, MAX_DIST, CHAMFER, PHYSICS))]
+    return Run(scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2)), *figure)
+
+
+def mean(runs, field):
+    return statistics.mean(getattr(r, field) for r in runs) if runs else float("nan")
 
 
 def main():
@@ -93,26 +99,23 @@ def main():
     runs = [(s, so) for s in args.scene_list for so in args.standoff_list]
     with cf.ThreadPoolExecutor(args.jobs) as ex:
         results = list(ex.map(lambda r: run_one(args, *r), runs))
-    ok = [r for r in results if r[2] is not None]
+    ok = [r for r in results if r.coverage is not None]
     by_scene = {}
     for r in ok:
-        by_scene.setdefault(r[0], []).append(r)
+        by_scene.setdefault(r.scene, []).append(r)
     # per scene: mean coverage, the runs' mean contact distance to the true
     # surface and the largest of any run, the mean Chamfer distance, the mean
     # physics CPU per control period (runs share the cores with --jobs - 1
     # others: compare sets run alike)
     for scene, rs in by_scene.items():
         print("%-36s %.3f  mean dist %4.2f mm  max dist %5.2f mm  chamfer %4.2f mm  physics %4.0f us" %
-              (scene, statistics.mean(r[2] for r in rs), statistics.mean(r[6] for r in rs),
-               max(r[4] for r in rs), statistics.mean(r[7] for r in rs), statistics.mean(r[5] for r in rs)))
+              (scene, mean(rs, "coverage"), mean(rs, "mean_dist"), max(r.max_dist for r in rs),
+               mean(rs, "chamfer"), mean(rs, "physics")))
     print("%s: mean coverage %.3f over %d runs (%d failed), max reconfigurations %d, "
           "mean dist %.2f mm, max dist %.2f mm, chamfer %.2f mm, physics %.0f us" %
-          (args.tag, statistics.mean(r[2] for r in ok) if ok else float("nan"), len(ok),
-           len(results) - len(ok), max((r[3] for r in ok), default=0),
-           statistics.mean(r[6] for r in ok) if ok else float("nan"),
-           max((r[4] for r in ok), default=float("nan")),
-           statistics.mean(r[7] for r in ok) if ok else float("nan"),
-           statistics.mean(r[5] for r in ok) if ok else float("nan")))
+          (args.tag, mean(ok, "coverage"), len(ok), len(results) - len(ok),
+           max((r.reconfigurations for r in ok), default=0), mean(ok, "mean_dist"),
+           max((r.max_dist for r in ok), default=float("nan")), mean(ok, "chamfer"), mean(ok, "physics")))
     return 0 if len(ok) == len(results) else 1
 
 
