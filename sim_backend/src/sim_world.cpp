@@ -180,14 +180,16 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
   // the mesh colliders stop at the first max_contacts_per_pair contacts
   // instead of testing every touched triangle for deeper ones
   if (mesh && params_.mesh_first_contacts) flags |= CONTACTS_UNIMPORTANT;
-  const bool capsule = mesh && (dGeomGetClass(o1) == dCapsuleClass || dGeomGetClass(o2) == dCapsuleClass);
+  // a finger link's capsule against the mesh (null for any other pair)
+  dGeomID capsule = nullptr;
+  if (mesh) capsule = dGeomGetClass(o1) == dCapsuleClass ? o1 : (dGeomGetClass(o2) == dCapsuleClass ? o2 : nullptr);
   int n = 0;
   if (capsule && own_capsule_contacts_) {
-    n = CollideCapsuleMesh(o1, o2, static_cast<int>(contact_buf_.size()));
+    n = CollideCapsuleMesh(o1, o2, capsule, static_cast<int>(contact_buf_.size()));
   } else {
     // ODE's capsule-trimesh collider walks its tree even when nothing is
     // near: the mesh's own tree first tells whether anything may be
-    if (capsule && !CapsuleNearMesh(dGeomGetClass(o1) == dCapsuleClass ? o1 : o2)) return;
+    if (capsule && !CapsuleNearMesh(capsule)) return;
     n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
   }
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
@@ -225,11 +227,11 @@ bool SimWorld::CapsuleNearMesh(dGeomID cap) const {
   return capsule_collider_->MayTouch(a, b, r + 5e-4);
 }
 
-int SimWorld::CollideCapsuleMesh(dGeomID o1, dGeomID o2, int max_contacts) {
-  const bool first = dGeomGetClass(o1) == dCapsuleClass;
+int SimWorld::CollideCapsuleMesh(dGeomID o1, dGeomID o2, dGeomID capsule, int max_contacts) {
+  const bool first = capsule == o1;
   Eigen::Vector3d a, b;
   double radius = 0.0;
-  CapsuleAxis(first ? o1 : o2, &a, &b, &radius);
+  CapsuleAxis(capsule, &a, &b, &radius);
   MeshContact found[3];
   const int n = capsule_collider_->Collide(a, b, radius, std::min(max_contacts, 3), params_.mesh_contact_merge_m, found);
   const Eigen::Isometry3d& X_WO = object_->spec().X_WO;

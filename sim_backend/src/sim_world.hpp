@@ -112,8 +112,8 @@ class SimWorld {
   void Collide(int substep);
   static void NearCallback(void* data, dGeomID o1, dGeomID o2);
   void HandleContacts(dGeomID o1, dGeomID o2);
-  /// The capsule o1 or o2 against the mesh object through capsule_collider_.
-  int CollideCapsuleMesh(dGeomID o1, dGeomID o2, int max_contacts);
+  /// The capsule (o1 or o2) against the mesh object through capsule_collider_.
+  int CollideCapsuleMesh(dGeomID o1, dGeomID o2, dGeomID capsule, int max_contacts);
   /// Whether the capsule may touch the mesh object (capsule_collider_'s bound).
   bool CapsuleNearMesh(dGeomID cap) const;
   void CapsuleAxis(dGeomID cap, Eigen::Vector3d* a_O, Eigen::Vector3d* b_O, double* radius) const;
