@@ -16,15 +16,14 @@ Eigen::VectorXd Dls(const Eigen::MatrixXd& J, const Eigen::VectorXd& b, double l
   return J.transpose() * A.ldlt().solve(b);
 }
 
-// the palm link: the link of the first palm pad, else the TCP link
-int PalmLink(const HandDescription& h) {
-  for (const auto& p : h.pads()) {
+}  // namespace
+
+int Kinematics::PalmLink() const {
+  for (const auto& p : hand_->pads()) {
     if (p.is_palm) return p.link;
   }
-  return h.rcps()[h.tcp_rcp()].link;
+  return hand_->rcps()[hand_->tcp_rcp()].link;
 }
-
-}  // namespace
 
 Eigen::VectorXd Kinematics::SolveVelocities(const KinematicsState& s, const std::vector<RcpVelocityTask>& tasks,
                                             const PalmOrientationTask* palm,
@@ -60,7 +59,7 @@ Eigen::VectorXd Kinematics::SolveVelocities(const KinematicsState& s, const std:
       // free for the other tasks, as with the simulation's two-axis motor
       const Eigen::Vector3d nrm = PalmNormal(s);
       const Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity() - nrm * nrm.transpose();
-      J.middleRows(r, 3) = palm->weight * tilt * AngularJacobian(s, PalmLink(h));
+      J.middleRows(r, 3) = palm->weight * tilt * AngularJacobian(s, PalmLink());
       b.segment(r, 3) = palm->weight * tilt * palm->w_W;
     }
     // this level's tasks, less what the levels before already do, within N
@@ -97,7 +96,7 @@ Eigen::VectorXd Kinematics::SolvePose(const Eigen::VectorXd& q0, const Eigen::Ve
   const Eigen::VectorXd lo = h.LowerLimits(), hi = h.UpperLimits();
   const Eigen::Vector3d n_target = palm_normal_W.normalized();
   Eigen::VectorXd q = q0;
-  const int palm_link = PalmLink(h);
+  const int palm_link = PalmLink();
   for (int it = 0; it < iterations; ++it) {
     const KinematicsState s = Forward(q);
     const Eigen::Vector3d e_p = p_tcp_W - RcpPosition(s, h.tcp_rcp());

@@ -118,13 +118,7 @@ TEST_F(KinematicsTest, ThePalmTaskTiltsThePalmAndLeavesItsTwistFree) {
   const KinematicsState s = kin_.Forward(hand_->home_q());
   const Eigen::Vector3d n = kin_.PalmNormal(s);
   const Eigen::Vector3d tilt = 0.2 * n.unitOrthogonal();
-  int palm_link = hand_->rcps()[hand_->tcp_rcp()].link;
-  for (const auto& p : hand_->pads())
-    if (p.is_palm) {
-      palm_link = p.link;
-      break;
-    }
-  const Eigen::MatrixXd Jw = kin_.AngularJacobian(s, palm_link);
+  const Eigen::MatrixXd Jw = kin_.AngularJacobian(s, kin_.PalmLink());
   PalmOrientationTask palm;
   palm.w_W = tilt + 0.3 * n;  // the twist part is not asked for
   const Eigen::Vector3d w = Jw * kin_.SolveVelocities(s, {}, &palm, {});

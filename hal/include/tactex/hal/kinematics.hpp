@@ -64,6 +64,8 @@ class Kinematics {
   Eigen::MatrixXd AngularJacobian(const KinematicsState& s, int link) const;
   /// World axis of a joint (unit).
   Eigen::Vector3d JointAxis(const KinematicsState& s, int joint) const;
+  /// The link the palm task turns: that of the first palm pad, else the TCP's.
+  int PalmLink() const;
   /// Mean outward normal of the palm pads in world (paper IV.F), unit.
   Eigen::Vector3d PalmNormal(const KinematicsState& s) const;
   /// Pose of a pad frame in world.
