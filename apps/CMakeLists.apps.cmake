@@ -13,7 +13,7 @@ if(TARGET tactex_dds)
   target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json Threads::Threads)
 
   # the apps load plugins by name: build them along
-  foreach(plugin tactex_backend_stub tactex_backend_sim)
+  foreach(plugin tactex_backend_stub tactex_backend_sim tactex-goal-worker)
     if(TARGET ${plugin})
       add_dependencies(tactex-server ${plugin})
       add_dependencies(tactex ${plugin})

@@ -25,14 +25,22 @@ void Log(const std::string& line) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tactex exploration service (Fast DDS)"};
-  std::string config_file, backend, name, backend_options;
+  std::string config_file, backend, name, backend_options, isolation;
   int domain = -1, max_goals = 0;
+  double step_timeout = 0.0;
   app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
   app.add_option("--backend", backend, "backend plugin: sim (default) or stub");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--name", name, "service name clients address (default tactex)");
   app.add_option("--max-goals", max_goals, "goals running at once")->check(CLI::Range(1, 64));
   app.add_option("--backend-options", backend_options, "backend options as YAML, e.g. '{time_scale: 0}'");
+  app.add_option("--isolation", isolation,
+                 "where each goal's backend runs: process (default: its own worker process, crashes and hangs "
+                 "end only that goal) or thread")
+      ->check(CLI::IsMember({"process", "thread"}));
+  app.add_option("--step-timeout", step_timeout,
+                 "watchdog [s]: a control period taking longer aborts the goal as backend_timeout (default 5)")
+      ->check(CLI::Range(0.1, 3600.0));
   CLI11_PARSE(app, argc, argv);
 
   // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
@@ -50,6 +58,8 @@ int main(int argc, char** argv) {
     if (!name.empty()) cfg.service_name = name;
     if (max_goals > 0) cfg.max_concurrent_goals = max_goals;
     if (!backend_options.empty()) cfg.backend_options_yaml = backend_options;
+    if (!isolation.empty()) cfg.goal_isolation = isolation;
+    if (step_timeout > 0.0) cfg.backend_step_timeout_s = step_timeout;
     tactex::dds::ExplorationService service(cfg, Log);
     service.Start();
     int sig = 0;

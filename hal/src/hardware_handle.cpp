@@ -75,6 +75,7 @@ Status HardwareHandle::Activate() {
   if (Status s = Require(State::kInactive, "Activate"); !s.ok()) return s;
   Status s = loaded_.backend->OnActivate();
   if (s.ok()) state_ = State::kActive;
+  advance_calls_ = 0;
   return Track(s);
 }
 
@@ -128,13 +129,18 @@ Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
 
 Status HardwareHandle::Advance() {
   if (Status s = Require(State::kActive, "Advance"); !s.ok()) return s;
-  if (!timing_on_) return Track(loaded_.backend->Advance());
+  if (!timing_on_) {
+    Status s = Track(loaded_.backend->Advance());
+    if (on_advance_) on_advance_(++advance_calls_);
+    return s;
+  }
   const double t0 = ThreadCpuSeconds();
   Status s = Track(loaded_.backend->Advance());
   const double dt = ThreadCpuSeconds() - t0;
   ++timing_.calls;
   timing_.cpu_s += dt;
   timing_.max_cpu_s = std::max(timing_.max_cpu_s, dt);
+  if (on_advance_) on_advance_(++advance_calls_);
   return s;
 }
 

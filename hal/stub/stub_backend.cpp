@@ -4,6 +4,7 @@
 // an analytic virtual object, and fault injection.
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -61,6 +62,7 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   }
 
   Status Advance() override {
+    InjectFatalFault();
     const bool missed = std::find(options_.missed_cycles.begin(), options_.missed_cycles.end(), cycle_) !=
                         options_.missed_cycles.end();
     ++cycle_;
@@ -115,6 +117,15 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
       dropout_[pi] = true;
     }
     return Status::Ok();
+  }
+
+  // the faults a driver bug can cause: only a supervising process contains them
+  void InjectFatalFault() const {
+    if (cycle_ == options_.crash_at_step) std::raise(SIGSEGV);
+    if (cycle_ == options_.throw_at_step)
+      throw std::runtime_error("stub: injected exception at cycle " + std::to_string(cycle_));
+    if (cycle_ == options_.hang_at_step)
+      while (true) std::this_thread::sleep_for(std::chrono::hours(1));
   }
 
   void Pace() const {

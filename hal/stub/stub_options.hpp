@@ -16,6 +16,11 @@ struct StubOptions {
   std::vector<std::string> stuck_joints;  ///< joints that do not move
   std::vector<int> missed_cycles;         ///< cycle numbers skipped by the "bus"
   bool missed_cycle_is_fault = false;     ///< report a missed cycle as a fault
+  // faults that a supervisor must contain, at the Advance() of cycle N
+  // (0-based, as missed_cycles; the start-pose move counts); -1 off
+  int crash_at_step = -1;  ///< the process raises SIGSEGV
+  int hang_at_step = -1;   ///< Advance() never returns
+  int throw_at_step = -1;  ///< Advance() throws std::runtime_error
   /// Throws std::invalid_argument naming the field and its allowed range.
   void Validate(double control_period_s) const;
 };

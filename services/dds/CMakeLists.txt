@@ -7,6 +7,8 @@ add_library(tactex_dds SHARED
   src/idl_conversion.cpp
   src/goal_validation.cpp
   src/goal_worker.cpp
+  src/goal_process.cpp
+  src/worker_pipe.cpp
   src/exploration_service.cpp
   src/exploration_client.cpp
   src/warm_heap_reserve.cpp
@@ -20,6 +22,14 @@ target_compile_definitions(tactex_dds PRIVATE
   TACTEX_CONFIG_BUILD_DIR="${CMAKE_SOURCE_DIR}/config"
   TACTEX_CONFIG_INSTALL_DIR="${TACTEX_CONFIG_INSTALL_DIR}"
   TACTEX_MODEL_BUILD_DIR="${TACTEX_MODEL_BUILD_DIR}"
-  TACTEX_MODEL_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}")
+  TACTEX_MODEL_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}"
+  TACTEX_WORKER_BUILD_PATH="${CMAKE_BINARY_DIR}/services/dds/tactex-goal-worker"
+  TACTEX_WORKER_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBEXECDIR}/tactex/tactex-goal-worker")
+
+# One running goal's backend in its own process (ServiceConfig::goal_isolation):
+# started by the service, spoken to over two pipes (src/worker_pipe.hpp).
+add_executable(tactex-goal-worker src/worker_main.cpp)
+target_link_libraries(tactex-goal-worker PRIVATE tactex_dds tactex::idl yaml-cpp Threads::Threads)
+install(TARGETS tactex-goal-worker DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/tactex)
 install(FILES ${CMAKE_SOURCE_DIR}/config/tactex_qos.xml ${CMAKE_SOURCE_DIR}/config/tactex_service.yaml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/config)

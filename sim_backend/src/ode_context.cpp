@@ -58,6 +58,16 @@ std::vector<std::string> OdeContext::TakeMessages() {
   return out;
 }
 
+std::mutex& OdeContext::StepMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::mutex& OdeContext::TrimeshMutex() {
+  static std::mutex m;
+  return m;
+}
+
 int OdeContext::RefCount() {
   std::lock_guard<std::mutex> lock(g_mutex);
   return g_refcount;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,13 @@ class OdeContext {
   static std::vector<std::string> TakeMessages();
   /// Number of live guards (for tests).
   static int RefCount();
+  /// Debian's ODE 0.16.2 is built without OU/TLS: dRand's seed (quickstep's
+  /// constraint reordering) and the trimesh colliders' cache are process
+  /// globals. Worlds stepped on several threads of one process hold
+  /// StepMutex around seed-set / step / seed-read and TrimeshMutex around
+  /// every dCollide that may involve an ODE trimesh (docs/ARCHITECTURE.md).
+  static std::mutex& StepMutex();
+  static std::mutex& TrimeshMutex();
 };
 
 }  // namespace tactex::sim

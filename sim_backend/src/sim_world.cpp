@@ -39,6 +39,13 @@ SimWorld::SimWorld(std::shared_ptr<const hal::HandDescription> hand, std::shared
   dt_ = control_period_s / params_.substeps;
   own_capsule_contacts_ = params_.capsule_mesh_collider == "tactex";
   world_ = dWorldCreate();
+  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  if (!threading_) {
+    dWorldDestroy(world_);
+    world_ = nullptr;
+    throw std::runtime_error("ODE: dThreadingAllocateSelfThreadedImplementation failed");
+  }
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
   robot_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
   ConfigureWorld();
@@ -67,7 +74,9 @@ void SimWorld::Destroy() {
   mesh_data_.reset();  // after the geom made from it
   dSpaceDestroy(robot_space_);  // destroys the robot geoms it contains
   dJointGroupDestroy(contacts_);
-  dWorldDestroy(world_);  // destroys bodies and joints
+  dWorldDestroy(world_);  // destroys bodies and joints; frees a wait object through threading_
+  dThreadingFreeImplementation(threading_);
+  threading_ = nullptr;
   world_ = nullptr;
 }
 
@@ -111,10 +120,13 @@ hal::Status SimWorld::Substep(int k) {
   Collide(k);
   // quickstep reorders constraints with ODE's process-wide random generator:
   // each world carries its own seed so results do not depend on other worlds
-  dRandSetSeed(rand_seed_);
-  if (params_.solver == "direct") dWorldStep(world_, dt_);
-  else dWorldQuickStep(world_, dt_);
-  rand_seed_ = dRandGetSeed();
+  {
+    std::lock_guard<std::mutex> lock(OdeContext::StepMutex());
+    dRandSetSeed(rand_seed_);
+    if (params_.solver == "direct") dWorldStep(world_, dt_);
+    else dWorldQuickStep(world_, dt_);
+    rand_seed_ = dRandGetSeed();
+  }
   dJointGroupEmpty(contacts_);
   // quickstep's unconverged velocities do not survive the projection (it then
   // feeds energy into the arm): only the direct solver's nearly exact ones are projected
@@ -190,7 +202,12 @@ void SimWorld::HandleContacts(dGeomID o1, dGeomID o2) {
     // ODE's capsule-trimesh collider walks its tree even when nothing is
     // near: the mesh's own tree first tells whether anything may be
     if (capsule && !CapsuleNearMesh(capsule)) return;
-    n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
+    if (mesh) {
+      std::lock_guard<std::mutex> lock(OdeContext::TrimeshMutex());
+      n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
+    } else {
+      n = dCollide(o1, o2, flags, &contact_buf_[0].geom, sizeof(dContact));
+    }
   }
   const GeomTag& robot = t1.kind == GeomTag::Kind::kRobot ? t1 : t2;
   // adjacent triangles report the same touch point: keep its first report only

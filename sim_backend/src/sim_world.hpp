@@ -132,6 +132,9 @@ class SimWorld {
   std::string fault_;
 
   dWorldID world_ = nullptr;
+  // the world's own step threading implementation: without one every world
+  // shares ODE's single default, whose job list is not thread-safe
+  dThreadingImplementationID threading_ = nullptr;
   dSpaceID robot_space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
   dGeomID ground_ = nullptr;

@@ -17,6 +17,9 @@ struct PairScan {
 // collects pairs of geoms that touch (no contact joints)
 void ScanCallback(void* data, dGeomID o1, dGeomID o2) {
   dContactGeom c;
+  const bool trimesh = dGeomGetClass(o1) == dTriMeshClass || dGeomGetClass(o2) == dTriMeshClass;
+  std::unique_lock<std::mutex> lock(OdeContext::TrimeshMutex(), std::defer_lock);
+  if (trimesh) lock.lock();
   if (dCollide(o1, o2, 1, &c, sizeof(dContactGeom)) > 0)
     static_cast<PairScan*>(data)->pairs.emplace_back(o1, o2);
 }

@@ -11,8 +11,18 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
     SOURCES conversion_test.cpp
     LIBS tactex::dds tactex::idl)
   target_include_directories(tactex_dds_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
-  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test)
-    foreach(p tactex_backend_stub tactex_backend_sim)
+  # concurrency, crash containment, watchdog, soak: `ctest -L reliability`
+  tactex_add_test(tactex_dds_reliability_test
+    SOURCES reliability_test.cpp
+    LIBS tactex::dds tactex::scenes tactex::exploration TIMEOUT 900 LABELS reliability)
+  tactex_add_test(tactex_dds_soak_test
+    SOURCES soak_test.cpp
+    LIBS tactex::dds tactex::scenes TIMEOUT 1200 LABELS "reliability;soak")
+  foreach(t tactex_dds_reliability_test tactex_dds_soak_test)
+    add_dependencies(${t} tactex-server tactex)
+  endforeach()
+  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_reliability_test tactex_dds_soak_test)
+    foreach(p tactex_backend_stub tactex_backend_sim tactex-goal-worker)
       if(TARGET ${p})
         add_dependencies(${t} ${p})
       endif()

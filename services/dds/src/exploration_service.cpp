@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "dds_participant.hpp"
+#include "goal_process.hpp"
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
 #include "service_state.hpp"
@@ -107,6 +108,8 @@ class ExplorationService::Impl {
   detail::WarmHeapReserve result_reserve_;
   std::atomic<std::size_t> last_result_bytes_{0};
   std::string host_;
+  std::string worker_executable_;  // process isolation: the program and
+  std::string worker_config_yaml_;  // the config each worker validates with
 };
 
 ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
@@ -126,6 +129,13 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   host_ = host;
+  if (config_.goal_isolation == "process") {
+    worker_executable_ = config_.worker_executable.empty() ? DefaultWorkerExecutable() : config_.worker_executable;
+    if (access(worker_executable_.c_str(), X_OK) != 0)
+      throw std::invalid_argument("service config 'worker_executable': '" + worker_executable_ +
+                                  "' is not an executable file (goal_isolation: process needs tactex-goal-worker)");
+    worker_config_yaml_ = ToYaml(config_);
+  }
 }
 
 // which object kinds the backend builds: configure a throwaway instance per kind
@@ -200,7 +210,9 @@ void ExplorationService::Impl::Start() {
   Announce();
   Log("serving on domain " + std::to_string(config_.domain_id) + " with backend '" + config_.backend +
       "' (objects: " + kinds + "), up to " + std::to_string(config_.max_concurrent_goals) + " goals at once, " +
-      std::to_string(config_.max_queued_goals) + " queued");
+      std::to_string(config_.max_queued_goals) + " queued, each goal in " +
+      (config_.goal_isolation == "process" ? "its own worker process (" + worker_executable_ + ")"
+                                           : std::string("a thread of this process")));
 }
 
 void ExplorationService::Impl::Stop() {
@@ -362,6 +374,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
     return;
   }
   rec->goal = std::move(goal);
+  if (config_.goal_isolation == "process") rec->request = m;
   records_[rec->id] = rec;
   {
     std::lock_guard<std::mutex> slock(stats_mutex_);
@@ -381,6 +394,29 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
 
 // under mutex_
 void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
+  auto write_progress = [this, id = rec->id](const exploration::ProgressSample& p, std::uint64_t stamp) {
+    msg::Progress m = detail::ToIdl(id, p, stamp);
+    return progress_w_->write(&m);
+  };
+  rec->box = std::make_shared<detail::GoalOutbox>();
+  if (rec->request) {
+    detail::ProcessEnv env;
+    env.worker_executable = worker_executable_;
+    env.config_yaml = worker_config_yaml_;
+    env.backend = config_.backend;
+    env.step_timeout_s = config_.backend_step_timeout_s;
+    env.start_timeout_s = config_.backend_start_timeout_s;
+    env.write_progress = write_progress;
+    env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
+    rec->worker = std::make_unique<detail::GoalProcess>(std::move(*rec->request), rec->scene_name, std::move(env),
+                                                        rec->box, [this] { NotifyPublisher(); });
+    rec->request.reset();
+    rec->goal.reset();
+    ++running_goals_;
+    active_.push_back(rec);
+    rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
+    return;
+  }
   detail::WorkerEnv env;
   env.hand = hand_;
   env.loader = &loader_;
@@ -389,11 +425,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   env.control_period_s = config_.control_period_s;
   env.evaluate_quality = config_.evaluate_quality;
   env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
-  env.write_progress = [this, id = rec->id](const exploration::ProgressSample& p, std::uint64_t stamp) {
-    msg::Progress m = detail::ToIdl(id, p, stamp);
-    return progress_w_->write(&m);
-  };
-  rec->box = std::make_shared<detail::GoalOutbox>();
+  env.write_progress = write_progress;
   rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
                                                       [this] { NotifyPublisher(); });
   rec->goal.reset();

@@ -12,12 +12,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::uint64_t MonotonicNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
-}
-
 GoalResult Aborted(ReasonCode code, const std::string& why) {
   GoalResult r;
   r.state = GoalState::kAborted;
@@ -28,6 +22,12 @@ GoalResult Aborted(ReasonCode code, const std::string& why) {
 
 }  // namespace
 
+std::uint64_t MonotonicNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
+}
+
 // runs on the control loop's thread: copy, short lock, notify, return.
 // Progress is written here directly: a hand-off to the publisher thread cost
 // a wake-up plus a second runnable thread on 2 cores (docs/BENCHMARKS.md).
@@ -36,20 +36,16 @@ GoalResult Aborted(ReasonCode code, const std::string& why) {
 class GoalWorker::Observer final : public exploration::ExplorationObserver {
  public:
   Observer(GoalOutbox* box, const std::function<void()>& notify, const WorkerEnv& env)
-      : box_(box), notify_(notify), env_(env) {}
+      : box_(box), notify_(notify), env_(env), throttle_(env.progress_min_interval_ns) {}
   void OnProgress(const exploration::ProgressSample& p) override {
     history.push_back(p);
     if (!env_.write_progress) return;
     const std::uint64_t now = MonotonicNs();
-    if (written_ && now - last_write_ns_ < env_.progress_min_interval_ns) {
-      unsent_ = true;  // history.back() goes out later or in FlushProgress
-      return;
-    }
-    Write(p, now);
+    if (throttle_.Admit(now)) Write(p, now);  // else history.back() goes out later or in FlushProgress
   }
   /// after the last step: the final step's progress goes out if it was held back
   void FlushProgress() {
-    if (unsent_ && !history.empty()) Write(history.back(), MonotonicNs());
+    if (throttle_.TakeUnsent() && !history.empty()) Write(history.back(), MonotonicNs());
   }
   void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
     std::lock_guard<std::mutex> lock(box_->mutex);
@@ -76,19 +72,15 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
 
  private:
   void Write(const exploration::ProgressSample& p, std::uint64_t now) {
-    written_ = true;
-    unsent_ = false;
-    last_write_ns_ = now;
     if (!env_.write_progress(p, now)) {
       std::lock_guard<std::mutex> lock(box_->mutex);
       ++box_->dropped;
     }
   }
-  bool written_ = false, unsent_ = false;
-  std::uint64_t last_write_ns_ = 0;
   GoalOutbox* box_;
   const std::function<void()>& notify_;
   const WorkerEnv& env_;
+  ProgressThrottle throttle_;
 };
 
 GoalWorker::GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify)
@@ -154,23 +146,48 @@ GoalResult GoalWorker::Execute() {
   }
   notify_();
 
+  if (env_.on_advance) hw.SetAdvanceCallback(env_.on_advance);
   double sum_us = 0.0, max_us = 0.0;
   int timed = 0;
   exploration::StepOutcome out;
+  std::string thrown;  // an exception out of the backend or the controller
   while (true) {
     if (cancel_.load() || abort_.load()) explorer.RequestCancel();
     const auto s0 = Clock::now();
-    out = explorer.Step();
+    try {
+      out = explorer.Step();
+    } catch (const std::exception& e) {
+      thrown = e.what();
+    } catch (...) {
+      thrown = "unknown exception";
+    }
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - s0).count();
     sum_us += us;
     max_us = std::max(max_us, us);
     ++timed;
-    if (out.finished || !out.status.ok()) break;
+    if (!thrown.empty() || out.finished || !out.status.ok()) break;
   }
   observer.FlushProgress();
+  if (env_.on_loop_end) env_.on_loop_end();
+  hw.SetAdvanceCallback({});
   hw.Deactivate();
 
-  const exploration::ExplorationResult& er = explorer.result();
+  // after an exception the explorer never finished: its partial state
+  exploration::ExplorationResult partial;
+  if (!thrown.empty()) {
+    partial.reason = exploration::TerminationReason::kFault;
+    partial.message = "exploration failed: " + thrown;
+    partial.steps = observer.history.empty() ? 0 : observer.history.back().step;
+    partial.sim_time_s = observer.history.empty() ? 0.0 : observer.history.back().time_s;
+    partial.cloud = explorer.core().cloud();
+    partial.attractive_remaining = explorer.core().field().AttractivePoints();
+    partial.attractive_initial = explorer.core().field().attractive_initial();
+    for (const auto& e : observer.events) {
+      partial.reconfigurations_small += e.kind == exploration::ReconfigurationEvent::Kind::kSmallStart;
+      partial.reconfigurations_large += e.kind == exploration::ReconfigurationEvent::Kind::kLargeStart;
+    }
+  }
+  const exploration::ExplorationResult& er = thrown.empty() ? explorer.result() : partial;
   GoalResult r;
   r.termination = er.reason;
   r.message = er.message;

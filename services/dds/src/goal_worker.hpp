@@ -1,7 +1,9 @@
 #pragma once
-// Private: runs one goal in its own backend instance on its own thread. The
-// control loop only pushes into the outbox (short lock, bounded), never into
-// DDS: the publisher thread drains it.
+// Private: runs one goal in its own backend instance. GoalWorker is the
+// control loop itself (on a service thread in "thread" isolation, on the main
+// thread of tactex-goal-worker in "process" isolation); GoalProcess
+// (goal_process.hpp) supervises a worker process. Both only push into the
+// outbox (short lock, bounded), never into DDS: the publisher thread drains it.
 #include <atomic>
 #include <cstdint>
 #include <deque>
@@ -46,16 +48,65 @@ struct WorkerEnv {
   /// at most one progress write per this interval [ns]; the first and the
   /// last step are always written (ServiceConfig::progress_min_interval_ms)
   std::uint64_t progress_min_interval_ns = 0;
+  /// After every backend Advance (the count since activation), on the loop's
+  /// thread: the worker process's heartbeat. Empty: none.
+  std::function<void(long)> on_advance;
+  /// When the control loop has ended, before the quality evaluation.
+  std::function<void()> on_loop_end;
 };
 
-class GoalWorker {
+/// Decides which progress samples go on the wire: the first, then at most
+/// one per interval, and the last one held back (Flush).
+class ProgressThrottle {
+ public:
+  explicit ProgressThrottle(std::uint64_t min_interval_ns) : interval_(min_interval_ns) {}
+  /// True when the sample stamped now_ns is to be written now.
+  bool Admit(std::uint64_t now_ns) {
+    if (written_ && now_ns - last_ns_ < interval_) {
+      unsent_ = true;
+      return false;
+    }
+    written_ = true;
+    unsent_ = false;
+    last_ns_ = now_ns;
+    return true;
+  }
+  /// True when the last sample offered was held back (write it at the end).
+  bool TakeUnsent() {
+    const bool u = unsent_;
+    unsent_ = false;
+    return u;
+  }
+
+ private:
+  std::uint64_t interval_;
+  bool written_ = false, unsent_ = false;
+  std::uint64_t last_ns_ = 0;
+};
+
+/// CLOCK_MONOTONIC [ns] (the progress stamps).
+std::uint64_t MonotonicNs();
+
+/// One running goal, whatever runs it. Run() is the body of the goal's
+/// service thread; Cancel and Abort are called from other threads.
+class GoalRunner {
+ public:
+  virtual ~GoalRunner() = default;
+  /// Never throws; always ends with the outbox's done set.
+  virtual void Run() = 0;
+  /// Thread-safe: end CANCELED (client).
+  virtual void Cancel() = 0;
+  /// Thread-safe: end ABORTED with this reason (the service).
+  virtual void Abort(ReasonCode code, const std::string& why) = 0;
+};
+
+class GoalWorker final : public GoalRunner {
  public:
   GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify);
-  /// The thread body: never throws; always ends with box->done.
-  void Run();
-  /// Thread-safe: end CANCELED (client) / ABORTED with a reason (service).
-  void Cancel() { cancel_.store(true); }
-  void Abort(ReasonCode code, const std::string& why);
+  void Run() override;
+  void Cancel() override { cancel_.store(true); }
+  void Abort(ReasonCode code, const std::string& why) override;
+  const std::string& client_id() const { return goal_.client_id; }
 
  private:
   class Observer;

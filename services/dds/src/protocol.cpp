@@ -68,6 +68,8 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kDuplicateGoalId: return "duplicate_goal_id";
     case ReasonCode::kShutdown: return "shutdown";
     case ReasonCode::kBackendFault: return "backend_fault";
+    case ReasonCode::kBackendCrash: return "backend_crash";
+    case ReasonCode::kBackendTimeout: return "backend_timeout";
   }
   return "unknown";
 }

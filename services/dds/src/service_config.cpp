@@ -43,6 +43,11 @@ void ServiceConfig::Validate() const {
             progress_min_interval_ms <= 1000.0,
         "progress_min_interval_ms", "in [0, 1000] ms");
   Range(result_warm_reserve_mb >= 0 && result_warm_reserve_mb <= 1024, "result_warm_reserve_mb", "in [0, 1024] MiB");
+  Range(goal_isolation == "process" || goal_isolation == "thread", "goal_isolation", "'process' or 'thread'");
+  Range(std::isfinite(backend_step_timeout_s) && backend_step_timeout_s >= 0.1 && backend_step_timeout_s <= 3600.0,
+        "backend_step_timeout_s", "in [0.1, 3600] s");
+  Range(std::isfinite(backend_start_timeout_s) && backend_start_timeout_s >= 1.0 && backend_start_timeout_s <= 3600.0,
+        "backend_start_timeout_s", "in [1, 3600] s");
 }
 
 ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) {
@@ -81,12 +86,49 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "evaluate_quality") c.evaluate_quality = v.as<bool>();
       else if (key == "result_warm_reserve_mb") c.result_warm_reserve_mb = v.as<int>();
       else if (key == "progress_min_interval_ms") c.progress_min_interval_ms = v.as<double>();
+      else if (key == "goal_isolation") c.goal_isolation = v.as<std::string>();
+      else if (key == "backend_step_timeout_s") c.backend_step_timeout_s = v.as<double>();
+      else if (key == "backend_start_timeout_s") c.backend_start_timeout_s = v.as<double>();
+      else if (key == "worker_executable") c.worker_executable = v.as<std::string>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
     }
   }
   return c;
+}
+
+std::string ToYaml(const ServiceConfig& c) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "service_name" << YAML::Value << c.service_name;
+  out << YAML::Key << "domain_id" << YAML::Value << c.domain_id;
+  out << YAML::Key << "backend" << YAML::Value << c.backend;
+  out << YAML::Key << "backend_options" << YAML::Value
+      << (c.backend_options_yaml.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(c.backend_options_yaml));
+  out << YAML::Key << "plugin_paths" << YAML::Value << c.plugin_paths;
+  out << YAML::Key << "urdf_path" << YAML::Value << c.urdf_path;
+  out << YAML::Key << "qos_profile_file" << YAML::Value << c.qos_profile_file;
+  out << YAML::Key << "mesh_dirs" << YAML::Value << c.mesh_dirs;
+  out << YAML::Key << "max_concurrent_goals" << YAML::Value << c.max_concurrent_goals;
+  out << YAML::Key << "max_queued_goals" << YAML::Value << c.max_queued_goals;
+  out << YAML::Key << "default_steps" << YAML::Value << c.default_steps;
+  out << YAML::Key << "max_steps" << YAML::Value << c.max_steps;
+  out << YAML::Key << "result_retention_s" << YAML::Value << c.result_retention_s;
+  out << YAML::Key << "max_retained_goals" << YAML::Value << c.max_retained_goals;
+  out << YAML::Key << "max_attractive_sources" << YAML::Value << c.max_attractive_sources;
+  out << YAML::Key << "max_object_extent" << YAML::Value << c.max_object_extent;
+  out << YAML::Key << "control_period_s" << YAML::Value << c.control_period_s;
+  out << YAML::Key << "evaluate_quality" << YAML::Value << c.evaluate_quality;
+  out << YAML::Key << "result_warm_reserve_mb" << YAML::Value << c.result_warm_reserve_mb;
+  out << YAML::Key << "progress_min_interval_ms" << YAML::Value << c.progress_min_interval_ms;
+  out << YAML::Key << "goal_isolation" << YAML::Value << c.goal_isolation;
+  out << YAML::Key << "backend_step_timeout_s" << YAML::Value << c.backend_step_timeout_s;
+  out << YAML::Key << "backend_start_timeout_s" << YAML::Value << c.backend_start_timeout_s;
+  out << YAML::Key << "worker_executable" << YAML::Value << c.worker_executable;
+  out << YAML::EndMap;
+  return out.c_str();
 }
 
 ServiceConfig LoadServiceConfig(const std::string& path, ServiceConfig base) {
@@ -111,6 +153,11 @@ std::string DefaultQosProfileFile() {
 
 std::string DefaultUrdfFile() {
   return FirstExisting(TACTEX_MODEL_BUILD_DIR "/tactex_hand.urdf", TACTEX_MODEL_INSTALL_DIR "/tactex_hand.urdf");
+}
+
+std::string DefaultWorkerExecutable() {
+  if (const char* env = std::getenv("TACTEX_GOAL_WORKER")) return env;
+  return FirstExisting(TACTEX_WORKER_BUILD_PATH, TACTEX_WORKER_INSTALL_PATH);
 }
 
 std::string DefaultModelDir() {

@@ -18,8 +18,9 @@ struct GoalRecord {
   std::string scene_name;
   GoalStatusInfo status;            ///< last published (guarded by the status mutex)
   std::optional<ValidGoal> goal;    ///< while queued
+  std::optional<msg::GoalRequest> request;  ///< while queued: the sample, for a worker process
   std::shared_ptr<GoalOutbox> box;  ///< once started
-  std::unique_ptr<GoalWorker> worker;
+  std::unique_ptr<GoalRunner> worker;
   std::thread thread;
   bool worker_joined = false;
   // publisher-thread state

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,6 +53,10 @@ class HardwareHandle final {
   double Now() const;
   void EnableAdvanceTiming(bool on) { timing_on_ = on; }
   const AdvanceTiming& advance_timing() const { return timing_; }
+  /// Called on the caller's thread after every backend Advance() returns
+  /// (whatever its status), with the number of Advance calls since Activate.
+  /// For supervisors (a watchdog's heartbeat); empty: none.
+  void SetAdvanceCallback(std::function<void(long)> cb) { on_advance_ = std::move(cb); }
 
   /// Ground truth if the backend has one (simulation); never for control.
   const GroundTruthInterface* ground_truth() const;
@@ -70,6 +75,8 @@ class HardwareHandle final {
   std::unique_ptr<DifferentialIkAdapter> ik_;
   AdvanceTiming timing_;
   bool timing_on_ = false;
+  std::function<void(long)> on_advance_;
+  long advance_calls_ = 0;
 };
 
 const char* StateName(HardwareHandle::State s);

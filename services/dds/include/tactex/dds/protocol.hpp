@@ -34,6 +34,8 @@ enum class ReasonCode : std::uint8_t {
   kDuplicateGoalId,
   kShutdown,        ///< the service stopped while the goal was alive
   kBackendFault,    ///< the backend failed or the simulation became unstable
+  kBackendCrash,    ///< the goal's worker process died (signal or exit); partial outputs kept
+  kBackendTimeout,  ///< a backend call exceeded the service's deadline (the watchdog)
 };
 const char* ReasonCodeName(ReasonCode c);
 

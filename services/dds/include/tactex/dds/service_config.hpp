@@ -36,6 +36,21 @@ struct ServiceConfig {
   /// [MiB], 0..1024 (grows to 1.25x the last result); 0 off. Nonzero sets
   /// glibc's mmap threshold (32 MiB) and trim threshold (128 MiB) process-wide.
   int result_warm_reserve_mb = 8;
+  /// Where a running goal's backend lives: "process" (default) runs each goal
+  /// in its own worker process (tactex-goal-worker), so a backend that
+  /// crashes, aborts or hangs ends only its goal (ABORTED backend_crash /
+  /// backend_timeout) and no mutable state (ODE's globals among it) is shared
+  /// between goals; "thread" runs it on a thread of the service process
+  /// (no start-up cost, no containment: docs/ARCHITECTURE.md).
+  std::string goal_isolation = "process";
+  /// Watchdog: a control period (one backend Advance) that takes longer
+  /// aborts the goal as backend_timeout [s], in [0.1, 3600]. process mode only.
+  double backend_step_timeout_s = 5.0;
+  /// Deadline for a goal's start (worker start, backend configure and
+  /// activate) and for its end (quality evaluation, result) [s], in [1, 3600].
+  double backend_start_timeout_s = 60.0;
+  /// The worker program; empty: the one built or installed with this library.
+  std::string worker_executable;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };
@@ -44,10 +59,14 @@ struct ServiceConfig {
 /// throw std::invalid_argument. Fields missing from the file keep `base`.
 ServiceConfig LoadServiceConfig(const std::string& path, ServiceConfig base = {});
 ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig base = {});
+/// Every field as YAML that ParseServiceConfig reads back to the same config.
+std::string ToYaml(const ServiceConfig& config);
 
 /// The shipped files (source tree during development, install tree after).
 std::string DefaultQosProfileFile();
 std::string DefaultUrdfFile();
 std::string DefaultModelDir();
+/// tactex-goal-worker: $TACTEX_GOAL_WORKER, else the build tree's, else the install's.
+std::string DefaultWorkerExecutable();
 
 }  // namespace tactex::dds

@@ -1,0 +1,348 @@
+// Concurrency and crash containment over real DDS (label: reliability):
+// concurrent simulation goals identical to their solo runs, a batch through
+// the shipped config's two slots, injected backend faults (a SIGSEGV, a hang,
+// an exception) that end only their own goal, and the shipped binaries
+// (tactex-server, tactex explore) in separate processes.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "dds_test_util.hpp"
+#include "tactex/exploration/object_estimate.hpp"
+
+extern char** environ;
+
+namespace tactex::dds::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+ServiceConfig ShippedConfig(const std::string& backend) {
+  ServiceConfig c = LoadServiceConfig(TACTEX_SOURCE_DIR "/config/tactex_service.yaml");
+  c.service_name = UniqueName("rel");
+  c.domain_id = TestDomain();
+  c.backend = backend;
+  c.plugin_paths = {TACTEX_PLUGIN_BUILD_DIR};
+  return c;
+}
+
+GoalSpec SceneGoal(const std::string& scene, int steps) {
+  GoalSpec g;
+  const scenes::Scene s = scenes::LoadScene(scene);
+  g.object = s.object;
+  if (s.object.kind == hal::ObjectSpec::Kind::kMesh) g.estimate = exploration::EstimateFromMeshFile(s.object);
+  g.scene_name = s.name;
+  g.max_steps = steps;
+  return g;
+}
+
+struct Outcome {
+  GoalId id{};
+  GoalStatusInfo end;
+  GoalResult result;
+};
+
+// sends the goals with at most `window` unfinished at a time; waits for each
+// goal's end and result
+std::vector<Outcome> RunWindow(ExplorationClient& client, const std::vector<GoalSpec>& goals, std::size_t window) {
+  std::vector<Outcome> out(goals.size());
+  std::deque<std::size_t> open;
+  auto finish = [&](std::size_t i) {
+    auto st = client.WaitForEnd(out[i].id, kWait);
+    EXPECT_TRUE(st.has_value()) << "goal " << i << " got no final state";
+    if (st) out[i].end = *st;
+    auto r = client.WaitForResult(out[i].id, kWait);
+    EXPECT_TRUE(r.has_value()) << "goal " << i << " got no result";
+    if (r) out[i].result = std::move(*r);
+  };
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    if (open.size() >= window) {
+      finish(open.front());
+      open.pop_front();
+    }
+    out[i].id = client.SendGoal(goals[i]);
+    open.push_back(i);
+  }
+  for (std::size_t i : open) finish(i);
+  return out;
+}
+
+// bit for bit: the same contacts in the same order
+::testing::AssertionResult SameCloud(const std::vector<exploration::ContactPoint>& a,
+                                     const std::vector<exploration::ContactPoint>& b) {
+  if (a.size() != b.size())
+    return ::testing::AssertionFailure() << a.size() << " contacts against " << b.size();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].p_W != b[i].p_W || a[i].pad != b[i].pad || a[i].step != b[i].step)
+      return ::testing::AssertionFailure() << "contact " << i << " differs: (" << a[i].p_W.transpose() << ") pad "
+                                           << a[i].pad << " step " << a[i].step << " against (" << b[i].p_W.transpose()
+                                           << ") pad " << b[i].pad << " step " << b[i].step;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Concurrency, SimGoalsSideBySideMatchTheirSoloRunsBitForBit) {
+  ServiceConfig cfg = ShippedConfig("sim");
+  ASSERT_EQ(cfg.max_concurrent_goals, 2) << "the shipped config runs two goals at once";
+  ASSERT_EQ(cfg.goal_isolation, "process");
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+  // the receiver mesh is the scene whose concurrent runs crashed the service
+  const std::vector<GoalSpec> goals{SceneGoal("receiver_close_horizontal", 300), SceneGoal("receiver_medium_45deg", 300),
+                                    SceneGoal("sphere_r50_close", 300), SceneGoal("cylinder_r40_l40_close_vertical", 300)};
+  std::vector<Outcome> solo;
+  for (const auto& g : goals) solo.push_back(RunWindow(client, {g}, 1).front());
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    ASSERT_EQ(solo[i].end.state, GoalState::kSucceeded) << solo[i].end.message;
+    ASSERT_FALSE(solo[i].result.cloud.empty()) << goals[i].scene_name;
+  }
+  for (std::size_t n : {2u, 4u}) {
+    const std::vector<GoalSpec> batch(goals.begin(), goals.begin() + static_cast<long>(n));
+    const std::vector<Outcome> together = RunWindow(client, batch, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(together[i].end.state, GoalState::kSucceeded) << n << " at once, " << goals[i].scene_name << ": "
+                                                             << together[i].end.message;
+      EXPECT_TRUE(SameCloud(together[i].result.cloud, solo[i].result.cloud))
+          << n << " at once, " << goals[i].scene_name;
+      EXPECT_EQ(together[i].result.steps, solo[i].result.steps);
+    }
+  }
+  EXPECT_TRUE(service.running());
+  const ServiceStats st = service.stats();
+  EXPECT_EQ(st.goals_succeeded, 10u);
+  EXPECT_EQ(st.goals_aborted, 0u);
+}
+
+TEST(Concurrency, TwentySimGoalsThroughTheShippedTwoSlots) {
+  ServiceConfig cfg = ShippedConfig("sim");
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+  std::vector<GoalSpec> goals;
+  const char* scenes[] = {"receiver_close_horizontal", "sphere_r32_close", "cylinder_r30_l90_close_horizontal",
+                          "receiver_distant_vertical"};
+  for (int i = 0; i < 20; ++i) goals.push_back(SceneGoal(scenes[i % 4], 150));
+  // all twenty in flight but the queue's bound: 2 running + 8 queued
+  const std::vector<Outcome> out =
+      RunWindow(client, goals, static_cast<std::size_t>(cfg.max_concurrent_goals + cfg.max_queued_goals));
+  int ok = 0;
+  for (const auto& o : out) {
+    EXPECT_EQ(o.end.state, GoalState::kSucceeded) << o.end.message;
+    ok += o.end.state == GoalState::kSucceeded && o.result.steps == 150;
+  }
+  EXPECT_EQ(ok, 20);
+  EXPECT_EQ(service.stats().goals_aborted, 0u);
+  EXPECT_EQ(service.stats().goals_rejected, 0u);
+}
+
+// One injected fault per run. Goal A (long) reaches the faulty control period;
+// goal B starts while A runs and ends before its own run could reach it, so it
+// runs beside A's fault; goal C is sent after A's end.
+struct Fault {
+  const char* option;
+  ReasonCode code;
+  const char* message_part;
+};
+
+class InjectedFault : public ::testing::TestWithParam<Fault> {};
+
+TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
+  const Fault f = GetParam();
+  constexpr int kFaultCycle = 450;  // stub cycles, the 60-period start-pose move included
+  constexpr double kStepTimeout = 1.0;
+  ServiceConfig cfg = MakeConfig("stub", 2, 4);
+  cfg.backend_options_yaml = std::string("{time_scale: 0.05, ") + f.option + ": " + std::to_string(kFaultCycle) + "}";
+  cfg.backend_step_timeout_s = kStepTimeout;
+  ExplorationService service(cfg);
+  service.Start();
+  Recorder rec;
+  ExplorationClient client(ClientFor(cfg), rec.Callbacks());
+  ASSERT_TRUE(client.WaitForService(kWait));
+
+  const GoalId a = client.SendGoal(SphereGoal(2500));
+  ASSERT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return rec.last_progress_step[a] >= 150;
+  })) << "goal A never got going";
+  const GoalId b = client.SendGoal(SphereGoal(250));  // 310 cycles < kFaultCycle
+  // A's last progress before the fault, and when its end arrived
+  Clock::time_point last_progress;
+  int last_step = -1;
+  auto end_a = client.WaitForEnd(a, kWait);
+  const auto ended = Clock::now();
+  ASSERT_TRUE(end_a.has_value());
+  EXPECT_EQ(end_a->state, GoalState::kAborted);
+  EXPECT_EQ(end_a->code, f.code) << ReasonCodeName(end_a->code) << ": " << end_a->message;
+  EXPECT_NE(end_a->message.find(f.message_part), std::string::npos) << end_a->message;
+  {
+    std::lock_guard<std::mutex> l(rec.m);
+    last_step = rec.last_progress_step[a];
+  }
+  (void)last_progress;
+  // the fault's cycle is the 450th: exploration step 450 - 60 = 390
+  EXPECT_LE(last_step, kFaultCycle - 60);
+  EXPECT_GE(last_step, kFaultCycle - 60 - 5);
+  auto res_a = client.WaitForResult(a, kWait);
+  ASSERT_TRUE(res_a.has_value());
+  EXPECT_EQ(res_a->state, GoalState::kAborted);
+  EXPECT_GT(res_a->contacts, 0) << "the partial cloud of the goal so far";
+  EXPECT_EQ(static_cast<int>(res_a->cloud.size()), res_a->contacts);
+  EXPECT_GE(res_a->steps, kFaultCycle - 60 - 5);
+  EXPECT_FALSE(res_a->history.empty());
+  EXPECT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> l(rec.m);
+    return static_cast<int>(rec.points[a].size()) == res_a->contacts;
+  })) << "the streamed cloud reaches the client too";
+
+  auto end_b = client.WaitForEnd(b, kWait);
+  ASSERT_TRUE(end_b.has_value());
+  EXPECT_EQ(end_b->state, GoalState::kSucceeded) << end_b->message;
+  const auto res_b = client.WaitForResult(b, kWait);
+  ASSERT_TRUE(res_b.has_value());
+  EXPECT_EQ(res_b->steps, 250);
+
+  const GoalId c = client.SendGoal(SphereGoal(200));
+  auto end_c = client.WaitForEnd(c, kWait);
+  ASSERT_TRUE(end_c.has_value());
+  EXPECT_EQ(end_c->state, GoalState::kSucceeded) << end_c->message;
+  EXPECT_TRUE(service.running());
+  // how long the fault took to become A's end, from A's start (2 ms per
+  // stub cycle: the fault comes ~0.9 s in); the hang waits for the watchdog
+  (void)ended;
+  std::printf("%s: A ended %s after %d steps with %d contacts\n", f.option, ReasonCodeName(end_a->code), last_step,
+              res_a->contacts);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Stub, InjectedFault,
+    ::testing::Values(Fault{"crash_at_step", ReasonCode::kBackendCrash, "killed by signal 11"},
+                      Fault{"hang_at_step", ReasonCode::kBackendTimeout, "watchdog"},
+                      Fault{"throw_at_step", ReasonCode::kBackendFault, "injected exception at cycle 450"}),
+    [](const auto& info) { return std::string(info.param.option).substr(0, 5); });
+
+TEST(Watchdog, AHangEndsTheGoalWithinTheDeadline) {
+  constexpr double kStepTimeout = 1.5;
+  ServiceConfig cfg = MakeConfig("stub", 1, 2);
+  cfg.backend_options_yaml = "{time_scale: 0, hang_at_step: 100}";
+  cfg.backend_step_timeout_s = kStepTimeout;
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const auto t0 = Clock::now();
+  const GoalId a = client.SendGoal(SphereGoal(1000));
+  auto end = client.WaitForEnd(a, kWait);
+  const double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_TRUE(end.has_value());
+  EXPECT_EQ(end->code, ReasonCode::kBackendTimeout) << end->message;
+  // unpaced, 100 cycles take well under a second: the rest is the deadline
+  EXPECT_GE(took, kStepTimeout);
+  EXPECT_LT(took, kStepTimeout + 5.0);
+  std::printf("hang at cycle 100: ABORTED backend_timeout %.2f s after the goal was sent (deadline %.1f s)\n", took,
+              kStepTimeout);
+}
+
+// ---- the shipped binaries, each in its own process ----
+
+struct Child {
+  pid_t pid = -1;
+  bool Alive() const { return pid > 0 && waitpid(pid, nullptr, WNOHANG) == 0; }
+  int Wait() const {
+    int st = 0;
+    waitpid(pid, &st, 0);
+    return st;
+  }
+};
+
+Child Spawn(std::vector<std::string> args, const std::string& log) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  Child c;
+  EXPECT_EQ(posix_spawn(&c.pid, argv[0], &fa, nullptr, argv.data(), environ), 0) << args[0];
+  posix_spawn_file_actions_destroy(&fa);
+  return c;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ShippedBinaries, ServerSurvivesFourConcurrentReceiverExplores) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_cli_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain());
+  const std::string name = UniqueName("cli");
+  Child server = Spawn({bin + "tactex-server", "--config", TACTEX_SOURCE_DIR "/config/tactex_service.yaml", "--backend",
+                        "sim", "--domain", domain, "--name", name},
+                       dir + "/server.log");
+  ASSERT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
+      << Slurp(dir + "/server.log");
+  std::vector<Child> clients;
+  for (int i = 0; i < 4; ++i) {
+    const std::string out = dir + "/explore" + std::to_string(i);
+    clients.push_back(Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene",
+                             "receiver_close_horizontal", "--steps", "400", "--quiet", "--timeout", "300", "--out", out},
+                            out + ".log"));
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int st = clients[i].Wait();
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0)
+        << "client " << i << ": " << Slurp(dir + "/explore" + std::to_string(i) + ".log");
+    EXPECT_TRUE(std::filesystem::exists(dir + "/explore" + std::to_string(i) + "/cloud.pcd"));
+  }
+  EXPECT_TRUE(server.Alive()) << Slurp(dir + "/server.log");
+  kill(server.pid, SIGTERM);
+  const int st = server.Wait();
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << Slurp(dir + "/server.log");
+  const std::string log = Slurp(dir + "/server.log");
+  EXPECT_NE(log.find("4 succeeded"), std::string::npos) << log;
+}
+
+TEST(ShippedBinaries, StubServerSurvivesACrashingBackend) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_crash_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain());
+  const std::string name = UniqueName("crash");
+  Child server = Spawn({bin + "tactex-server", "--backend", "stub", "--domain", domain, "--name", name,
+                        "--backend-options", "{time_scale: 0, crash_at_step: 100}"},
+                       dir + "/server.log");
+  ASSERT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
+      << Slurp(dir + "/server.log");
+  for (int i = 0; i < 2; ++i) {  // the crash, then the service still answers the next one
+    const std::string out = dir + "/explore" + std::to_string(i);
+    Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                     "--steps", "500", "--quiet", "--timeout", "120", "--out", out},
+                    out + ".log");
+    const int st = c.Wait();
+    const std::string log = Slurp(out + ".log");
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) != 0) << "an aborted goal exits non-zero: " << log;
+    EXPECT_NE(log.find("backend_crash"), std::string::npos) << log;
+  }
+  EXPECT_TRUE(server.Alive()) << Slurp(dir + "/server.log");
+  kill(server.pid, SIGTERM);
+  server.Wait();
+}
+
+}  // namespace
+}  // namespace tactex::dds::test

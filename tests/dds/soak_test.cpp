@@ -1,0 +1,96 @@
+// Soak (labels: reliability, soak): 1000 short stub goals through one
+// tactex-server process, each in its own worker process. Every goal gets a
+// final state and a result, and the server's resident memory after the last
+// goal stays within 20 MB of what it was after the first 100.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "dds_test_util.hpp"
+
+extern char** environ;
+
+namespace tactex::dds::test {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// resident set of a process [MB], from /proc
+double RssMb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
+  constexpr int kGoals = 1000;
+  const std::string dir = TACTEX_BINARY_DIR "/soak_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  ServiceConfig cfg = MakeConfig("stub", 2, 8);
+  {
+    std::ofstream y(dir + "/service.yaml");
+    y << "service_name: " << cfg.service_name << "\ndomain_id: " << cfg.domain_id
+      << "\nbackend: stub\nbackend_options: {time_scale: 0}\nplugin_paths: [" << TACTEX_PLUGIN_BUILD_DIR
+      << "]\nmax_concurrent_goals: 2\nmax_queued_goals: 8\n";
+  }
+  std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml";
+  char* argv[] = {exe.data(), flag.data(), file.data(), nullptr};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = dir + "/server.log";
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t server = -1;
+  ASSERT_EQ(posix_spawn(&server, argv[0], &fa, nullptr, argv, environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait)) << Slurp(log);
+  std::deque<GoalId> open;
+  int ended = 0, with_result = 0, succeeded = 0;
+  double rss_100 = 0.0;
+  auto finish = [&] {
+    const GoalId id = open.front();
+    open.pop_front();
+    auto st = client.WaitForEnd(id, kWait);
+    auto r = client.WaitForResult(id, kWait);
+    ended += st.has_value();
+    with_result += r.has_value();
+    succeeded += st && st->state == GoalState::kSucceeded;
+    if (ended == 100) rss_100 = RssMb(server);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < kGoals; ++i) {
+    if (open.size() >= 10) finish();  // 2 running + 8 queued
+    open.push_back(client.SendGoal(SphereGoal(5)));
+  }
+  while (!open.empty()) finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double rss_end = RssMb(server);
+  std::printf("soak: %d goals in %.1f s (%.1f goals/s); server RSS after 100 goals %.1f MB, after %d %.1f MB\n",
+              kGoals, seconds, kGoals / seconds, rss_100, kGoals, rss_end);
+  EXPECT_EQ(ended, kGoals);
+  EXPECT_EQ(with_result, kGoals);
+  EXPECT_EQ(succeeded, kGoals);
+  EXPECT_GT(rss_100, 0.0);
+  EXPECT_LT(rss_end - rss_100, 20.0) << "server RSS grew from " << rss_100 << " MB to " << rss_end << " MB";
+  kill(server, SIGTERM);
+  int status = 0;
+  waitpid(server, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log);
+}
+
+}  // namespace
+}  // namespace tactex::dds::test
