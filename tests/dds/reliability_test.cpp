@@ -253,6 +253,32 @@ TEST(Watchdog, AHangEndsTheGoalWithinTheDeadline) {
               kStepTimeout);
 }
 
+// Ended goals leave the writers' histories when retention drops them (by
+// count here): a long-lived service keeps answering beyond the instance
+// budget its writers were sized with (max_retained + slots + queue + 64).
+TEST(Retention, ServiceKeepsAnsweringLongAfterTheRetainedGoalsTurnedOver) {
+  ServiceConfig cfg = MakeConfig("stub", 2, 4);
+  cfg.max_retained_goals = 5;
+  cfg.goal_isolation = "thread";  // the same service code, 0.05 s per goal
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+  int ended = 0, results = 0;
+  for (int i = 0; i < 120; ++i) {
+    const GoalId id = client.SendGoal(SphereGoal(5));
+    auto st = client.WaitForEnd(id, 10s);
+    auto r = client.WaitForResult(id, 10s);
+    ended += st.has_value() && st->state == GoalState::kSucceeded;
+    results += r.has_value();
+    if (!st || !r) ADD_FAILURE() << "goal " << i << (st ? " got no result" : " got no final state");
+    if (!st) break;
+  }
+  EXPECT_EQ(ended, 120);
+  EXPECT_EQ(results, 120);
+  EXPECT_EQ(service.stats().failed_writes, 0u);
+}
+
 // ---- the shipped binaries, each in its own process ----
 
 struct Child {

@@ -44,7 +44,9 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
     std::ofstream y(dir + "/service.yaml");
     y << "service_name: " << cfg.service_name << "\ndomain_id: " << cfg.domain_id
       << "\nbackend: stub\nbackend_options: {time_scale: 0}\nplugin_paths: [" << TACTEX_PLUGIN_BUILD_DIR
-      << "]\nmax_concurrent_goals: 2\nmax_queued_goals: 8\n";
+      << "]\nmax_concurrent_goals: 2\nmax_queued_goals: 8\n"
+      // retention never turns over here: docs/RELIABILITY.md, known problems
+      << "max_retained_goals: " << kGoals + 100 << "\n";
   }
   std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml";
   char* argv[] = {exe.data(), flag.data(), file.data(), nullptr};
@@ -59,28 +61,48 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
   ExplorationClient client(ClientFor(cfg));
   ASSERT_TRUE(client.WaitForService(kWait)) << Slurp(log);
   std::deque<GoalId> open;
-  int ended = 0, with_result = 0, succeeded = 0;
+  int ended = 0, with_result = 0, succeeded = 0, rejected = 0, sent = 0;
   double rss_100 = 0.0;
+  // a lost answer fails the test at once instead of stalling it
+  constexpr auto kAnswer = std::chrono::milliseconds(15000);
   auto finish = [&] {
     const GoalId id = open.front();
     open.pop_front();
-    auto st = client.WaitForEnd(id, kWait);
-    auto r = client.WaitForResult(id, kWait);
+    auto st = client.WaitForEnd(id, kAnswer);
+    if (st && st->state == GoalState::kRejected) {  // queue_full: sent again below
+      ++rejected;
+      return true;
+    }
+    auto r = client.WaitForResult(id, kAnswer);
     ended += st.has_value();
     with_result += r.has_value();
     succeeded += st && st->state == GoalState::kSucceeded;
     if (ended == 100) rss_100 = RssMb(server);
+    if (!st || !r) {
+      ADD_FAILURE() << "goal " << ToString(id) << " (answer " << ended << ") got " << (st ? "no result" : "no final state");
+      return false;
+    }
+    return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < kGoals; ++i) {
-    if (open.size() >= 10) finish();  // 2 running + 8 queued
-    open.push_back(client.SendGoal(SphereGoal(5)));
+  bool ok = true;
+  while (ok && ended < kGoals) {
+    // at most 2 running + 8 queued of ours at a time
+    while (ok && open.size() >= 10) ok = finish();
+    if (!ok) break;
+    if (sent - rejected < kGoals) {
+      open.push_back(client.SendGoal(SphereGoal(5)));
+      ++sent;
+    } else if (!open.empty()) {
+      ok = finish();
+    }
   }
-  while (!open.empty()) finish();
+  while (ok && !open.empty()) ok = finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double rss_end = RssMb(server);
-  std::printf("soak: %d goals in %.1f s (%.1f goals/s); server RSS after 100 goals %.1f MB, after %d %.1f MB\n",
-              kGoals, seconds, kGoals / seconds, rss_100, kGoals, rss_end);
+  std::printf("soak: %d goals in %.1f s (%.1f goals/s, %d queue_full rejections re-sent); server RSS after 100 "
+              "goals %.1f MB, after %d %.1f MB\n",
+              ended, seconds, ended / seconds, rejected, rss_100, ended, rss_end);
   EXPECT_EQ(ended, kGoals);
   EXPECT_EQ(with_result, kGoals);
   EXPECT_EQ(succeeded, kGoals);

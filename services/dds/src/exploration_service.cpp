@@ -68,6 +68,7 @@ class ExplorationService::Impl {
   void NotifyPublisher();
   void WaitForPublishWork();
   void NotifyDispatcher();
+  void CountFailedWrite(const std::string& what);
 
   std::shared_ptr<const hal::HandDescription> hand_;
   hal::PluginLoader loader_;
@@ -367,7 +368,10 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
   rec->scene_name = goal.spec.scene_name;
   std::unique_lock<std::mutex> lock(mutex_);
   const bool slot = running_goals_ < config_.max_concurrent_goals && queue_.empty();
-  if (!slot && static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
+  // full: every slot and every queue place taken (a slot freed by a goal that
+  // just ended counts as room even before the dispatcher starts the next one)
+  if (!slot && running_goals_ + static_cast<int>(queue_.size()) >=
+                   config_.max_concurrent_goals + config_.max_queued_goals) {
     lock.unlock();
     reject(ReasonCode::kQueueFull, "queue full: " + std::to_string(config_.max_concurrent_goals) + " running, " +
                                        std::to_string(queue_.size()) + " queued");
@@ -485,7 +489,6 @@ void ExplorationService::Impl::ReapAndStart() {
       if (rec->worker && !rec->worker_joined && rec->result_published) {
         rec->thread.join();
         rec->worker_joined = true;
-        --running_goals_;
         changed = true;
       }
     }
@@ -562,7 +565,13 @@ void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, 
   st.backend = config_.backend;
   ++st.revision;
   msg::GoalStatus m = detail::ToIdl(st);
-  status_w_->write(&m);
+  if (!status_w_->write(&m)) CountFailedWrite("status of goal " + ToString(rec->id));
+}
+
+void ExplorationService::Impl::CountFailedWrite(const std::string& what) {
+  Log("DataWriter refused the " + what);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  ++stats_.failed_writes;
 }
 
 void ExplorationService::Impl::PublishReject(const GoalId& id, const std::string& client, ReasonCode code,
@@ -605,7 +614,7 @@ void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResul
   key.goal_id(result_sample_.goal_id());
   key.client_id(result_sample_.client_id());
   const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
-  result_w_->write(&result_sample_, h);
+  if (result_w_->write(&result_sample_, h) != detail::ReturnCode_t::RETCODE_OK) CountFailedWrite("result of goal " + ToString(rec->id));
   last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
 }
 
@@ -683,6 +692,13 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
     event_w_->write(&m);
   }
   if (!done) return false;
+  {
+    // the slot is free before the end state goes out: a client that saw its
+    // goal end and sends the next one finds room (the thread is joined later)
+    std::lock_guard<std::mutex> lock(mutex_);
+    --running_goals_;
+  }
+  NotifyDispatcher();
   result.cloud_chunks = rec->cloud_seq;
   // the result goes out before the end state, so a client seeing the end finds it
   WriteResult(rec, result);

@@ -15,10 +15,11 @@ struct ServiceStats {
   std::uint64_t goals_succeeded = 0, goals_canceled = 0, goals_aborted = 0;
   std::uint64_t malformed_samples = 0;  ///< dropped by the wrapped deserializers
   std::uint64_t ignored_samples = 0;    ///< addressed to another service, duplicates
+  std::uint64_t failed_writes = 0;      ///< status / result writes the DataWriter refused
 };
 
 /// The DDS exploration service: takes goals, runs each in its own backend
-/// instance and thread, publishes status, progress, cloud chunks, events and
+/// instance (in a worker process or a thread, ServiceConfig::goal_isolation), publishes status, progress, cloud chunks, events and
 /// results. Fast DDS stays behind the pimpl.
 class ExplorationService {
  public:
