@@ -89,10 +89,15 @@ std::vector<Outcome> RunWindow(ExplorationClient& client, const std::vector<Goal
   return ::testing::AssertionSuccess();
 }
 
-TEST(Concurrency, SimGoalsSideBySideMatchTheirSoloRunsBitForBit) {
+// process: the shipped default; thread: several ODE worlds stepped in one
+// process (per-world threading implementation, locked dRand and trimesh cache)
+class SideBySide : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SideBySide, SimGoalsMatchTheirSoloRunsBitForBit) {
   ServiceConfig cfg = ShippedConfig("sim");
   ASSERT_EQ(cfg.max_concurrent_goals, 2) << "the shipped config runs two goals at once";
   ASSERT_EQ(cfg.goal_isolation, "process");
+  cfg.goal_isolation = GetParam();
   ExplorationService service(cfg);
   service.Start();
   ExplorationClient client(ClientFor(cfg));
@@ -122,6 +127,9 @@ TEST(Concurrency, SimGoalsSideBySideMatchTheirSoloRunsBitForBit) {
   EXPECT_EQ(st.goals_succeeded, 10u);
   EXPECT_EQ(st.goals_aborted, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Isolation, SideBySide, ::testing::Values("process", "thread"),
+                         [](const auto& info) { return info.param; });
 
 TEST(Concurrency, TwentySimGoalsThroughTheShippedTwoSlots) {
   ServiceConfig cfg = ShippedConfig("sim");
@@ -192,13 +200,13 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
   (void)last_progress;
   // the fault's cycle is the 450th: exploration step 450 - 60 = 390
   EXPECT_LE(last_step, kFaultCycle - 60);
-  EXPECT_GE(last_step, kFaultCycle - 60 - 5);
+  EXPECT_GE(last_step, kFaultCycle - 60 - 10);  // the worker sends every 10 ms (5 stub cycles here)
   auto res_a = client.WaitForResult(a, kWait);
   ASSERT_TRUE(res_a.has_value());
   EXPECT_EQ(res_a->state, GoalState::kAborted);
   EXPECT_GT(res_a->contacts, 0) << "the partial cloud of the goal so far";
   EXPECT_EQ(static_cast<int>(res_a->cloud.size()), res_a->contacts);
-  EXPECT_GE(res_a->steps, kFaultCycle - 60 - 5);
+  EXPECT_GE(res_a->steps, kFaultCycle - 60 - 10);
   EXPECT_FALSE(res_a->history.empty());
   EXPECT_TRUE(Eventually([&] {
     std::lock_guard<std::mutex> l(rec.m);

@@ -11,6 +11,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -60,10 +61,16 @@ class Outlet {
   void Progress(const exploration::ProgressSample& p, std::uint64_t stamp) {
     AppendFrame(FrameType::kProgress, EncodeProgress(ToIdl(id_, p, stamp)), &pending_);
   }
+  // sent when kFlushInterval has passed since the last send: a simulation
+  // far faster than real time wakes the service at most 1 / kFlushInterval
+  // times a second; at the paper's 40 ms period every period goes at once
   void Heartbeat(long advances) {
     const std::string v(reinterpret_cast<const char*>(&advances), sizeof advances);
     Drain();
     AppendFrame(FrameType::kHeartbeat, v, &pending_);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_send_ < kFlushInterval) return;
+    last_send_ = now;
     Send();
   }
   void Control(FrameType t) {
@@ -111,10 +118,12 @@ class Outlet {
     pending_.clear();
   }
 
+  static constexpr std::chrono::milliseconds kFlushInterval{10};
   GoalId id_;
   std::shared_ptr<GoalOutbox> box_;
   std::string pending_;
   bool executing_sent_ = false;
+  std::chrono::steady_clock::time_point last_send_{};
 };
 
 }  // namespace
