@@ -9,6 +9,7 @@
 //       [--startup N]   (N one-step stub goals, one at a time: start-up cost)
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -99,23 +100,32 @@ tdds::GoalSpec Goal(const std::string& scene, int steps) {
   return g;
 }
 
+// one service and a client of it, in this process
+struct Session {
+  Session(const tdds::ServiceConfig& cfg) : service(cfg), client([&] {
+    tdds::ClientConfig cc;
+    cc.domain_id = cfg.domain_id;
+    cc.service_name = cfg.service_name;
+    return cc;
+  }()) {
+    service.Start();
+  }
+  bool Ready() { return client.WaitForService(std::chrono::seconds(30)); }
+  tdds::ExplorationService service;
+  tdds::ExplorationClient client;
+};
+
 // runs `goals` copies of the goal with every one sent at once (the queue holds
 // them all); returns the batch's wall time [s], or a negative value on a failure
 double Batch(const Args& a, int slots) {
-  tdds::ServiceConfig cfg = Config(a, a.backend, slots, a.goals);
-  tdds::ExplorationService service(cfg);
-  service.Start();
-  tdds::ClientConfig cc;
-  cc.domain_id = cfg.domain_id;
-  cc.service_name = cfg.service_name;
-  tdds::ExplorationClient client(cc);
-  if (!client.WaitForService(std::chrono::seconds(30))) return -1.0;
+  Session s(Config(a, a.backend, slots, a.goals));
+  if (!s.Ready()) return -1.0;
   const tdds::GoalSpec g = Goal(a.scene, a.steps);
   const auto t0 = Clock::now();
   std::vector<tdds::GoalId> ids;
-  for (int i = 0; i < a.goals; ++i) ids.push_back(client.SendGoal(g));
+  for (int i = 0; i < a.goals; ++i) ids.push_back(s.client.SendGoal(g));
   for (const auto& id : ids) {
-    auto st = client.WaitForEnd(id, std::chrono::minutes(30));
+    auto st = s.client.WaitForEnd(id, std::chrono::minutes(30));
     if (!st || st->state != tdds::GoalState::kSucceeded) {
       std::fprintf(stderr, "goal %s: %s\n", tdds::ToString(id).c_str(), st ? st->message.c_str() : "no answer");
       return -1.0;
@@ -130,19 +140,13 @@ int main(int argc, char** argv) {
   const Args a = Parse(argc, argv);
   if (a.startup > 0) {
     // start-up cost per goal: one-step stub goals, one at a time, send -> end
-    tdds::ServiceConfig cfg = Config(a, "stub", 1, 4);
-    tdds::ExplorationService service(cfg);
-    service.Start();
-    tdds::ClientConfig cc;
-    cc.domain_id = cfg.domain_id;
-    cc.service_name = cfg.service_name;
-    tdds::ExplorationClient client(cc);
-    if (!client.WaitForService(std::chrono::seconds(30))) return 1;
+    Session s(Config(a, "stub", 1, 4));
+    if (!s.Ready()) return 1;
     const tdds::GoalSpec g = Goal("sphere_r50_close", 1);
     std::vector<double> ms;
     for (int i = 0; i < a.startup; ++i) {
       const auto t0 = Clock::now();
-      auto st = client.WaitForEnd(client.SendGoal(g), std::chrono::seconds(60));
+      auto st = s.client.WaitForEnd(s.client.SendGoal(g), std::chrono::seconds(60));
       if (!st || st->state != tdds::GoalState::kSucceeded) return 1;
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }

@@ -123,9 +123,9 @@ TEST_P(SideBySide, SimGoalsMatchTheirSoloRunsBitForBit) {
     }
   }
   EXPECT_TRUE(service.running());
-  const ServiceStats st = service.stats();
-  EXPECT_EQ(st.goals_succeeded, 10u);
-  EXPECT_EQ(st.goals_aborted, 0u);
+  // the service counts a goal just after its end state went out
+  EXPECT_TRUE(Eventually([&] { return service.stats().goals_succeeded == 10u; }, 10s));
+  EXPECT_EQ(service.stats().goals_aborted, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Isolation, SideBySide, ::testing::Values("process", "thread"),
@@ -184,11 +184,8 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
     return rec.last_progress_step[a] >= 150;
   })) << "goal A never got going";
   const GoalId b = client.SendGoal(SphereGoal(250));  // 310 cycles < kFaultCycle
-  // A's last progress before the fault, and when its end arrived
-  Clock::time_point last_progress;
-  int last_step = -1;
+  int last_step = -1;  // A's last progress before the fault
   auto end_a = client.WaitForEnd(a, kWait);
-  const auto ended = Clock::now();
   ASSERT_TRUE(end_a.has_value());
   EXPECT_EQ(end_a->state, GoalState::kAborted);
   EXPECT_EQ(end_a->code, f.code) << ReasonCodeName(end_a->code) << ": " << end_a->message;
@@ -197,7 +194,6 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
     std::lock_guard<std::mutex> l(rec.m);
     last_step = rec.last_progress_step[a];
   }
-  (void)last_progress;
   // the fault's cycle is the 450th: exploration step 450 - 60 = 390
   EXPECT_LE(last_step, kFaultCycle - 60);
   EXPECT_GE(last_step, kFaultCycle - 60 - 10);  // the worker sends every 10 ms (5 stub cycles here)
@@ -225,9 +221,6 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
   ASSERT_TRUE(end_c.has_value());
   EXPECT_EQ(end_c->state, GoalState::kSucceeded) << end_c->message;
   EXPECT_TRUE(service.running());
-  // how long the fault took to become A's end, from A's start (2 ms per
-  // stub cycle: the fault comes ~0.9 s in); the hang waits for the watchdog
-  (void)ended;
   std::printf("%s: A ended %s after %d steps with %d contacts\n", f.option, ReasonCodeName(end_a->code), last_step,
               res_a->contacts);
 }
@@ -320,17 +313,23 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+// tactex-server with these arguments, its log in dir/server.log, once it serves
+Child StartServer(const std::string& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), TACTEX_BINARY_DIR "/apps/tactex-server");
+  Child server = Spawn(args, dir + "/server.log");
+  EXPECT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
+      << Slurp(dir + "/server.log");
+  return server;
+}
+
 TEST(ShippedBinaries, ServerSurvivesFourConcurrentReceiverExplores) {
   const std::string bin = TACTEX_BINARY_DIR "/apps/";
   const std::string dir = TACTEX_BINARY_DIR "/reliability_cli_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const std::string domain = std::to_string(TestDomain());
   const std::string name = UniqueName("cli");
-  Child server = Spawn({bin + "tactex-server", "--config", TACTEX_SOURCE_DIR "/config/tactex_service.yaml", "--backend",
-                        "sim", "--domain", domain, "--name", name},
-                       dir + "/server.log");
-  ASSERT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
-      << Slurp(dir + "/server.log");
+  Child server = StartServer(
+      dir, {"--config", TACTEX_SOURCE_DIR "/config/tactex_service.yaml", "--backend", "sim", "--domain", domain, "--name", name});
   std::vector<Child> clients;
   for (int i = 0; i < 4; ++i) {
     const std::string out = dir + "/explore" + std::to_string(i);
@@ -358,11 +357,8 @@ TEST(ShippedBinaries, StubServerSurvivesACrashingBackend) {
   std::filesystem::create_directories(dir);
   const std::string domain = std::to_string(TestDomain());
   const std::string name = UniqueName("crash");
-  Child server = Spawn({bin + "tactex-server", "--backend", "stub", "--domain", domain, "--name", name,
-                        "--backend-options", "{time_scale: 0, crash_at_step: 100}"},
-                       dir + "/server.log");
-  ASSERT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
-      << Slurp(dir + "/server.log");
+  Child server = StartServer(dir, {"--backend", "stub", "--domain", domain, "--name", name, "--backend-options",
+                                   "{time_scale: 0, crash_at_step: 100}"});
   for (int i = 0; i < 2; ++i) {  // the crash, then the service still answers the next one
     const std::string out = dir + "/explore" + std::to_string(i);
     Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",

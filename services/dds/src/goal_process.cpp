@@ -73,15 +73,6 @@ GoalProcess::GoalProcess(msg::GoalRequest request, std::string scene_name, Proce
     : request_(std::move(request)), id_(request_.goal_id()), scene_name_(std::move(scene_name)), env_(std::move(env)),
       box_(std::move(box)), notify_(std::move(notify)) {}
 
-void GoalProcess::Abort(ReasonCode code, const std::string& why) {
-  {
-    std::lock_guard<std::mutex> lock(abort_mutex_);
-    abort_code_ = code;
-    abort_reason_ = why;
-  }
-  abort_.store(true);
-}
-
 void GoalProcess::Run() {
   GoalResult r;
   try {
@@ -161,7 +152,7 @@ GoalResult GoalProcess::Supervise() {
   Session s;
   FrameParser parser;
   ProgressThrottle throttle(env_.progress_min_interval_ns);
-  bool cancel_sent = false, abort_sent = false, timed_out = false, broken = false;
+  bool cancel_sent = false, abort_sent = false, timed_out = false;
   std::string timeout_what = "start (worker start, backend configure and activate)";
   auto deadline = Clock::now() + Seconds(env_.start_timeout_s);
   std::vector<char> buf(1 << 16);
@@ -241,12 +232,9 @@ GoalResult GoalProcess::Supervise() {
       SendAll(fd, c);
       cancel_sent = true;
     }
-    if (abort_.load() && !abort_sent) {
+    if (abort_.is_set() && !abort_sent) {
       std::string a;
-      {
-        std::lock_guard<std::mutex> lock(abort_mutex_);
-        AppendFrame(FrameType::kAbort, EncodeAbort(abort_code_, abort_reason_), &a);
-      }
+      AppendFrame(FrameType::kAbort, EncodeAbort(abort_.code(), abort_.why()), &a);
       SendAll(fd, a);
       abort_sent = true;
     }
@@ -260,17 +248,11 @@ GoalResult GoalProcess::Supervise() {
     const auto wait = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(50));
     pollfd p{fd, POLLIN, 0};
     const int pr = poll(&p, 1, static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(wait).count()) + 1);
-    if (pr < 0 && errno != EINTR) {
-      broken = true;
-      break;
-    }
+    if (pr < 0 && errno != EINTR) break;
     if (pr <= 0) continue;
     const ssize_t n = recv(fd, buf.data(), buf.size(), 0);
     if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-    if (n <= 0) {  // the worker is gone
-      broken = true;
-      break;
-    }
+    if (n <= 0) break;  // the worker is gone
     parser.Feed(buf.data(), static_cast<std::size_t>(n));
     try {
       while (auto f = parser.Next()) {
@@ -279,7 +261,6 @@ GoalResult GoalProcess::Supervise() {
       }
     } catch (const std::exception&) {
       kill(pid, SIGKILL);  // a worker that speaks garbage is not trusted further
-      broken = true;
       break;
     }
   }
@@ -294,7 +275,6 @@ GoalResult GoalProcess::Supervise() {
   }
 
   // no result: the partial outputs received so far
-  (void)broken;
   GoalResult r;
   r.state = GoalState::kAborted;
   r.termination = exploration::TerminationReason::kFault;

@@ -33,7 +33,7 @@ class GoalProcess final : public GoalRunner {
               std::function<void()> notify);
   void Run() override;
   void Cancel() override { cancel_.store(true); }
-  void Abort(ReasonCode code, const std::string& why) override;
+  void Abort(ReasonCode code, const std::string& why) override { abort_.Set(code, why); }
 
  private:
   struct Session;
@@ -46,10 +46,7 @@ class GoalProcess final : public GoalRunner {
   std::shared_ptr<GoalOutbox> box_;
   std::function<void()> notify_;
   std::atomic<bool> cancel_{false};
-  std::atomic<bool> abort_{false};
-  std::mutex abort_mutex_;
-  ReasonCode abort_code_ = ReasonCode::kNone;
-  std::string abort_reason_;
+  AbortRequest abort_;
 };
 
 }  // namespace tactex::dds::detail

@@ -86,15 +86,6 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
 GoalWorker::GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify)
     : goal_(std::move(goal)), env_(std::move(env)), box_(std::move(box)), notify_(std::move(notify)) {}
 
-void GoalWorker::Abort(ReasonCode code, const std::string& why) {
-  {
-    std::lock_guard<std::mutex> lock(abort_mutex_);
-    abort_code_ = code;
-    abort_reason_ = why;
-  }
-  abort_.store(true);
-}
-
 void GoalWorker::Run() {
   GoalResult r;
   try {
@@ -152,7 +143,7 @@ GoalResult GoalWorker::Execute() {
   exploration::StepOutcome out;
   std::string thrown;  // an exception out of the backend or the controller
   while (true) {
-    if (cancel_.load() || abort_.load()) explorer.RequestCancel();
+    if (cancel_.load() || abort_.is_set()) explorer.RequestCancel();
     const auto s0 = Clock::now();
     try {
       out = explorer.Step();
@@ -191,11 +182,10 @@ GoalResult GoalWorker::Execute() {
   GoalResult r;
   r.termination = er.reason;
   r.message = er.message;
-  if (abort_.load()) {
-    std::lock_guard<std::mutex> lock(abort_mutex_);
+  if (abort_.is_set()) {
     r.state = GoalState::kAborted;
-    r.code = abort_code_;
-    r.message = abort_reason_;
+    r.code = abort_.code();
+    r.message = abort_.why();
   } else if (!out.status.ok() || er.reason == exploration::TerminationReason::kFault) {
     r.state = GoalState::kAborted;
     r.code = ReasonCode::kBackendFault;

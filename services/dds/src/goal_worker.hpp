@@ -87,6 +87,35 @@ class ProgressThrottle {
 /// CLOCK_MONOTONIC [ns] (the progress stamps).
 std::uint64_t MonotonicNs();
 
+/// "End ABORTED with this reason", set by the service's threads and read by
+/// the goal's own. Thread-safe.
+class AbortRequest {
+ public:
+  void Set(ReasonCode code, const std::string& why) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      code_ = code;
+      why_ = why;
+    }
+    set_.store(true);
+  }
+  bool is_set() const { return set_.load(); }
+  ReasonCode code() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return code_;
+  }
+  std::string why() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return why_;
+  }
+
+ private:
+  std::atomic<bool> set_{false};
+  mutable std::mutex mutex_;
+  ReasonCode code_ = ReasonCode::kNone;
+  std::string why_;
+};
+
 /// One running goal, whatever runs it. Run() is the body of the goal's
 /// service thread; Cancel and Abort are called from other threads.
 class GoalRunner {
@@ -105,7 +134,7 @@ class GoalWorker final : public GoalRunner {
   GoalWorker(ValidGoal goal, WorkerEnv env, std::shared_ptr<GoalOutbox> box, std::function<void()> notify);
   void Run() override;
   void Cancel() override { cancel_.store(true); }
-  void Abort(ReasonCode code, const std::string& why) override;
+  void Abort(ReasonCode code, const std::string& why) override { abort_.Set(code, why); }
   const std::string& client_id() const { return goal_.client_id; }
 
  private:
@@ -118,10 +147,7 @@ class GoalWorker final : public GoalRunner {
   std::shared_ptr<GoalOutbox> box_;
   std::function<void()> notify_;
   std::atomic<bool> cancel_{false};
-  std::atomic<bool> abort_{false};
-  std::mutex abort_mutex_;
-  ReasonCode abort_code_ = ReasonCode::kNone;
-  std::string abort_reason_;
+  AbortRequest abort_;
 };
 
 }  // namespace tactex::dds::detail
