@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -163,7 +164,7 @@ GoalResult GoalProcess::Supervise() {
       case FrameType::kHeartbeat:
         ++s.advances;
         deadline = now + Seconds(env_.step_timeout_s);
-        timeout_what = "control period " + std::to_string(s.advances + 1);
+        timeout_what = "next control period";
         break;
       case FrameType::kExecuting: {
         s.executing = true;
@@ -279,13 +280,16 @@ GoalResult GoalProcess::Supervise() {
   r.state = GoalState::kAborted;
   r.termination = exploration::TerminationReason::kFault;
   const int step = s.history.empty() ? 0 : s.history.back().step;
-  const std::string where = "after " + std::to_string(s.advances) + " control periods (step " + std::to_string(step) +
-                            "), pid " + std::to_string(pid);
+  // what the service saw: the worker sends every 10 ms, so the last few
+  // periods before a crash or hang may be missing from these counts
+  const std::string where = "after " + std::to_string(s.advances) + " control periods seen (step " +
+                            std::to_string(step) + "), pid " + std::to_string(pid);
   if (timed_out) {
     r.code = ReasonCode::kBackendTimeout;
     const double limit = s.advances == 0 || s.loop_ended ? env_.start_timeout_s : env_.step_timeout_s;
-    r.message = "watchdog: the " + timeout_what + " took longer than " + std::to_string(limit).substr(0, 6) +
-                " s; the worker was killed " + where;
+    char limit_s[32];
+    std::snprintf(limit_s, sizeof limit_s, "%g", limit);
+    r.message = "watchdog: the " + timeout_what + " took longer than " + limit_s + " s; the worker was killed " + where;
   } else {
     r.code = ReasonCode::kBackendCrash;
     r.message = "the backend's worker process " + Describe(status) + " " + where;
