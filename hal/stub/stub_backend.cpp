@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -122,6 +123,7 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   // the faults a driver bug can cause: only a supervising process contains them
   void InjectFatalFault() const {
     if (cycle_ == options_.crash_at_step) std::raise(SIGSEGV);
+    if (cycle_ == options_.abort_at_step) std::abort();
     if (cycle_ == options_.throw_at_step)
       throw std::runtime_error("stub: injected exception at cycle " + std::to_string(cycle_));
     if (cycle_ == options_.hang_at_step)

@@ -26,7 +26,8 @@ void StubOptions::Validate(double control_period_s) const {
   for (int c : missed_cycles) {
     if (c < 0) throw std::invalid_argument("stub option 'faults.missed_cycles' has a negative cycle number");
   }
-  for (auto [name, v] : {std::pair<const char*, int>{"crash_at_step", crash_at_step}, {"hang_at_step", hang_at_step},
+  for (auto [name, v] : {std::pair<const char*, int>{"crash_at_step", crash_at_step}, {"abort_at_step", abort_at_step},
+                         {"hang_at_step", hang_at_step},
                          {"throw_at_step", throw_at_step}}) {
     if (v < -1) throw std::invalid_argument(std::string("stub option '") + name + "' = " + std::to_string(v) +
                                             " must be -1 (off) or a cycle number >= 0");
@@ -50,6 +51,7 @@ StubOptions ParseStubOptions(const std::string& yaml) {
       else if (key == "rate_hz") o.rate_hz = kv.second.as<double>();
       else if (key == "time_scale") o.time_scale = kv.second.as<double>();
       else if (key == "crash_at_step") o.crash_at_step = kv.second.as<int>();
+      else if (key == "abort_at_step") o.abort_at_step = kv.second.as<int>();
       else if (key == "hang_at_step") o.hang_at_step = kv.second.as<int>();
       else if (key == "throw_at_step") o.throw_at_step = kv.second.as<int>();
       else if (key == "faults") {
@@ -60,7 +62,7 @@ StubOptions ParseStubOptions(const std::string& yaml) {
         if (f["missed_cycle_is_fault"]) o.missed_cycle_is_fault = f["missed_cycle_is_fault"].as<bool>();
       } else {
         throw std::invalid_argument("unknown stub option '" + key +
-                                    "' (allowed: port, rate_hz, time_scale, faults, crash_at_step, hang_at_step, throw_at_step)");
+                                    "' (allowed: port, rate_hz, time_scale, faults, crash_at_step, abort_at_step, hang_at_step, throw_at_step)");
       }
     }
   } catch (const YAML::Exception& e) {

@@ -19,6 +19,7 @@ struct StubOptions {
   // faults that a supervisor must contain, at the Advance() of cycle N
   // (0-based, as missed_cycles; the start-pose move counts); -1 off
   int crash_at_step = -1;  ///< the process raises SIGSEGV
+  int abort_at_step = -1;  ///< the process calls std::abort (SIGABRT, as a failed assert)
   int hang_at_step = -1;   ///< Advance() never returns
   int throw_at_step = -1;  ///< Advance() throws std::runtime_error
   /// Throws std::invalid_argument naming the field and its allowed range.

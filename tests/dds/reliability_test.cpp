@@ -228,6 +228,7 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
 INSTANTIATE_TEST_SUITE_P(
     Stub, InjectedFault,
     ::testing::Values(Fault{"crash_at_step", ReasonCode::kBackendCrash, "killed by signal 11"},
+                      Fault{"abort_at_step", ReasonCode::kBackendCrash, "killed by signal 6"},
                       Fault{"hang_at_step", ReasonCode::kBackendTimeout, "watchdog"},
                       Fault{"throw_at_step", ReasonCode::kBackendFault, "injected exception at cycle 450"}),
     [](const auto& info) { return std::string(info.param.option).substr(0, 5); });

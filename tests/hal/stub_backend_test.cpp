@@ -37,6 +37,11 @@ TEST_F(StubBackendTest, DeviceParametersAreValidatedLikeARealDriver) {
   EXPECT_NE(s.message().find("unknown stub option 'warp'"), std::string::npos) << s.message();
   s = Configure("faults: {stuck_joints: [knee]}");
   EXPECT_NE(s.message().find("knee"), std::string::npos) << s.message();
+  s = Configure("crash_at_step: -3");
+  EXPECT_NE(s.message().find("'crash_at_step' = -3 must be -1 (off) or a cycle number >= 0"), std::string::npos)
+      << s.message();
+  s = Configure("hang_at_step: soon");
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(hw_.state(), HardwareHandle::State::kUnconfigured);
   EXPECT_TRUE(Configure("time_scale: 0").ok());
 }
