@@ -35,6 +35,17 @@ double RssMb(pid_t pid) {
   return -1.0;
 }
 
+int Retained(int fallback) {
+  const char* v = std::getenv("TACTEX_SOAK_RETAINED");
+  if (!v) return fallback;
+  const int n = std::atoi(v);
+  if (n < 1 || n > 100000) {
+    ADD_FAILURE() << "TACTEX_SOAK_RETAINED must be in [1, 100000], not '" << v << "'";
+    return fallback;
+  }
+  return n;
+}
+
 TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
   constexpr int kGoals = 1000;
   const std::string dir = TACTEX_BINARY_DIR "/soak_" + std::to_string(getpid());
@@ -45,8 +56,9 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
     y << "service_name: " << cfg.service_name << "\ndomain_id: " << cfg.domain_id
       << "\nbackend: stub\nbackend_options: {time_scale: 0}\nplugin_paths: [" << TACTEX_PLUGIN_BUILD_DIR
       << "]\nmax_concurrent_goals: 2\nmax_queued_goals: 8\n"
-      // retention never turns over here: docs/RELIABILITY.md, known problems
-      << "max_retained_goals: " << kGoals + 100 << "\n";
+      // retention never turns over here unless TACTEX_SOAK_RETAINED says so
+      // (docs/RELIABILITY.md, known problems: it reproduces the result loss)
+      << "max_retained_goals: " << Retained(kGoals + 100) << "\n";
   }
   std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml";
   char* argv[] = {exe.data(), flag.data(), file.data(), nullptr};
