@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <map>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -25,7 +26,10 @@ namespace {
 using namespace tactex;
 using namespace std::chrono_literals;
 std::atomic<bool> g_interrupted{false};
-void OnSignal(int) { g_interrupted = true; }
+// the first Ctrl-C cancels and ends within 2 s; a second one ends at once
+void OnSignal(int) {
+  if (g_interrupted.exchange(true)) std::_Exit(130);
+}
 
 struct Common {
   int domain = 0;
@@ -120,23 +124,36 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   }
   const int budget = goal.max_steps > 0 ? goal.max_steps : 2500;
   ProgressBar bar(budget, !quiet);
+  // what streamed in while the goal ran: the outputs when no result comes
   std::mutex m;
-  std::set<std::uint32_t> chunks;
+  std::map<std::uint32_t, std::vector<exploration::ContactPoint>> chunks;
+  std::vector<exploration::ProgressSample> rows;
+  std::vector<exploration::ReconfigurationEvent> events;
   dds::GoalId id{};
   dds::ClientCallbacks cb;
   cb.on_progress = [&](const dds::GoalId& g, const exploration::ProgressSample& p, std::uint64_t) {
-    if (g == id) bar.Update(p);
+    if (g != id) return;
+    bar.Update(p);
+    std::lock_guard<std::mutex> lock(m);
+    rows.push_back(p);
   };
   cb.on_event = [&](const dds::GoalId& g, const exploration::ReconfigurationEvent& e) {
-    if (g == id) bar.Event(e);
-  };
-  cb.on_cloud = [&](const dds::GoalId& g, std::uint32_t seq, const std::vector<exploration::ContactPoint>&) {
+    if (g != id) return;
+    bar.Event(e);
     std::lock_guard<std::mutex> lock(m);
-    if (g == id) chunks.insert(seq);
+    events.push_back(e);
+  };
+  cb.on_cloud = [&](const dds::GoalId& g, std::uint32_t seq, const std::vector<exploration::ContactPoint>& p) {
+    std::lock_guard<std::mutex> lock(m);
+    if (g == id) chunks[seq] = p;
   };
   goal.id = dds::NewGoalId();
   id = goal.id;
-  dds::ExplorationClient client({conn.domain, conn.service, "", conn.qos}, cb);
+  dds::ClientConfig cc;
+  cc.domain_id = conn.domain;
+  cc.service_name = conn.service;
+  cc.qos_profile_file = conn.qos;
+  dds::ExplorationClient client(cc, cb);
   if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
     std::cerr << "no service '" << conn.service << "' on domain " << conn.domain << "\n";
     return 2;
@@ -147,31 +164,84 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  // after a Ctrl-C: the cancel's answer and the result within this, else partial outputs
+  constexpr auto kCancelWait = 1500ms;
+  std::optional<std::chrono::steady_clock::time_point> cancel_deadline;
   std::optional<dds::GoalStatusInfo> st;
-  bool cancel_sent = false;
+  std::string gave_up;  // why the client stopped waiting without a final state
   while (true) {
-    st = client.WaitForEnd(id, 200ms);
+    st = client.WaitForEnd(id, 100ms);
     if (st && dds::IsTerminal(st->state)) break;
-    if (g_interrupted && !cancel_sent) {
-      std::cerr << "\ninterrupted: canceling the goal\n";
+    const auto now = std::chrono::steady_clock::now();
+    if (g_interrupted && !cancel_deadline) {
+      std::cerr << "\ninterrupted: canceling the goal (Ctrl-C again ends at once)\n";
       client.Cancel(id);
-      cancel_sent = true;
+      cancel_deadline = now + kCancelWait;
     }
-    if (std::chrono::steady_clock::now() > deadline) {
+    if (cancel_deadline && now > *cancel_deadline) {
+      gave_up = "interrupted; the service did not confirm the cancel within 1.5 s";
+      break;
+    }
+    if (now > deadline) {
       std::cerr << "\ntimeout waiting for the goal to end; canceling\n";
       client.Cancel(id);
-      return 3;
+      gave_up = "timeout: no final state within " + std::to_string(timeout_s) + " s (--timeout)";
+      break;
     }
   }
   bar.Done();
-  std::cout << "final state: " << dds::GoalStateName(st->state);
-  if (st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << ")";
-  std::cout << ": " << st->message << "\n";
-  if (st->state == dds::GoalState::kRejected) return 2;
-  auto result = client.WaitForResult(id, 30000ms);
-  if (!result) {
-    std::cerr << "no result received\n";
-    return 3;
+  if (st && st->state == dds::GoalState::kRejected) {
+    std::cout << "final state: REJECTED (" << dds::ReasonCodeName(st->code) << "): " << st->message << "\n";
+    return 2;
+  }
+  std::optional<dds::GoalResult> result;
+  if (gave_up.empty() && st->code != dds::ReasonCode::kServiceLost) {
+    const auto wait = cancel_deadline ? std::max<std::chrono::milliseconds>(
+                                            100ms, std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                       *cancel_deadline - std::chrono::steady_clock::now()))
+                                      : 30000ms;
+    result = client.WaitForResult(id, wait);
+  }
+  dds::GoalStatusInfo end;
+  if (st) end = *st;
+  if (!gave_up.empty()) {
+    end.state = dds::GoalState::kAborted;
+    end.code = dds::ReasonCode::kNone;
+    end.message = gave_up;
+  }
+  std::cout << "final state: " << dds::GoalStateName(end.state);
+  if (end.code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(end.code) << ")";
+  std::cout << ": " << end.message << "\n";
+  const bool partial = !result;
+  if (partial) {
+    // the outputs of what streamed in: chunks in order, the live rows, the events
+    dds::GoalResult r;
+    r.id = id;
+    r.state = end.state;
+    r.code = end.code;
+    r.message = end.message;
+    r.backend = end.backend;
+    r.scene_name = goal.scene_name;
+    r.termination = exploration::TerminationReason::kFault;
+    std::lock_guard<std::mutex> lock(m);
+    for (const auto& [seq, pts] : chunks) r.cloud.insert(r.cloud.end(), pts.begin(), pts.end());
+    r.history = rows;
+    r.events = events;
+    r.contacts = static_cast<int>(r.cloud.size());
+    r.cloud_chunks = chunks.empty() ? 0 : chunks.rbegin()->first + 1;
+    if (!rows.empty()) {
+      r.steps = rows.back().step;
+      r.sim_time_s = rows.back().time_s;
+      r.attractive_initial = rows.back().attractive_initial;
+      r.attractive_remaining = rows.back().attractive_remaining;
+    }
+    for (const auto& e : events) {
+      r.reconfigurations_small += e.kind == exploration::ReconfigurationEvent::Kind::kSmallStart;
+      r.reconfigurations_large += e.kind == exploration::ReconfigurationEvent::Kind::kLargeStart;
+    }
+    result = std::move(r);
+    std::cerr << "no result from the service: writing what arrived (" << result->contacts << " contacts, "
+              << rows.size() << " live progress rows)\n";
   }
   cli::RunInfo info;
   info.backend = result->backend;
@@ -181,11 +251,12 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   info.strategy = exploration::StrategyName(strat);
   info.object = goal.object;
   info.params = goal.params;
+  info.partial = partial;
   {
     std::lock_guard<std::mutex> lock(m);
     info.chunks_received = static_cast<std::uint32_t>(chunks.size());
-    info.chunks_complete = chunks.size() == result->cloud_chunks &&
-                           (chunks.empty() || *chunks.rbegin() + 1 == result->cloud_chunks);
+    info.chunks_complete = !partial && chunks.size() == result->cloud_chunks &&
+                           (chunks.empty() || chunks.rbegin()->first + 1 == result->cloud_chunks);
   }
   const auto files = cli::WriteOutputs(out_dir, *result, info);
   // the refinement adds sources to the grid's: left can exceed the grid's count
@@ -202,7 +273,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   std::cout << "outputs written to " << std::filesystem::absolute(out_dir).string() << "/\n";
   for (const auto& f : files) std::cout << "  " << f << "\n";
   if (service) service->Stop();
-  return st->state == dds::GoalState::kSucceeded ? 0 : (st->state == dds::GoalState::kCanceled ? 4 : 3);
+  if (!gave_up.empty()) return cancel_deadline ? 130 : 3;
+  return end.state == dds::GoalState::kSucceeded ? 0 : (end.state == dds::GoalState::kCanceled ? 4 : 3);
 }
 
 int Status(const Common& c, const std::string& goal_id) {

@@ -31,6 +31,9 @@ struct RunInfo {
   int attractive_initial = 0;
   std::uint32_t chunks_received = 0;
   bool chunks_complete = false;
+  /// No result came (service lost, timeout, interrupt): the outputs hold what
+  /// was streamed: the cloud chunks, the live (decimated) progress, the events.
+  bool partial = false;
 };
 
 /// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, attractive_remaining.csv, report.json into

@@ -81,6 +81,7 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   if (info.object) j["object"] = ObjectJson(*info.object);
   j["thresholds"] = ThresholdsJson(info);
   j["final_state"] = dds::GoalStateName(r.state);
+  j["partial"] = info.partial;
   j["reason"] = dds::ReasonCodeName(r.code);
   j["message"] = r.message;
   j["termination"] = exploration::TerminationReasonName(r.termination);

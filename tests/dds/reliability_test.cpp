@@ -8,6 +8,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -371,6 +372,136 @@ TEST(ShippedBinaries, StubServerSurvivesACrashingBackend) {
     EXPECT_NE(log.find("backend_crash"), std::string::npos) << log;
   }
   EXPECT_TRUE(server.Alive()) << Slurp(dir + "/server.log");
+  kill(server.pid, SIGTERM);
+  server.Wait();
+}
+
+
+// the processes whose command line names this --parent-pid (workers of a server)
+int WorkersOf(pid_t server) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(e.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    n += cmd.find("tactex-goal-worker --parent-pid " + std::to_string(server) + " ") != std::string::npos;
+  }
+  return n;
+}
+
+double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string ReportField(const std::string& report, const std::string& key) {
+  const auto k = report.find("\"" + key + "\":");
+  if (k == std::string::npos) return {};
+  auto v = k + key.size() + 3;
+  while (v < report.size() && report[v] == ' ') ++v;
+  auto e = report.find_first_of(",}\n", v);
+  return report.substr(v, e - v);
+}
+
+// kill -9 of the server mid-goal: the client notices within its 3 s, writes
+// what it has and exits non-zero; the goal's worker dies with the server
+TEST(ShippedBinaries, ClientEndsWithPartialOutputsWhenTheServerIsKilled) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_kill_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("kill");
+  Child server = StartServer(dir, {"--backend", "stub", "--domain", domain, "--name", name});
+  const std::string out = dir + "/explore";
+  Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                   "--quiet", "--out", out},
+                  out + ".log");
+  // paced at 40 ms a period: contacts come after ~3.5 s
+  ASSERT_TRUE(Eventually([&] { return WorkersOf(server.pid) == 1; }, 10s));
+  std::this_thread::sleep_for(5s);
+  kill(server.pid, SIGKILL);
+  const auto killed = Clock::now();
+  server.Wait();
+  const int st = c.Wait();
+  const double took = SecondsSince(killed);
+  const std::string log = Slurp(out + ".log");
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 3) << log;
+  EXPECT_LT(took, 5.0) << log;
+  EXPECT_NE(log.find("ABORTED (service_lost)"), std::string::npos) << log;
+  const std::string report = Slurp(out + "/report.json");
+  EXPECT_EQ(ReportField(report, "partial"), "true") << report;
+  EXPECT_EQ(ReportField(report, "reason"), "\"service_lost\"") << report;
+  EXPECT_GT(std::stoi(ReportField(report, "contacts").empty() ? "0" : ReportField(report, "contacts")), 0) << report;
+  EXPECT_TRUE(std::filesystem::exists(out + "/cloud.pcd"));
+  EXPECT_TRUE(Eventually([&] { return WorkersOf(server.pid) == 0; }, 5s)) << "the worker outlived its server";
+  std::printf("kill -9 of the server: the client ended %.2f s later (exit 3, partial outputs)\n", took);
+}
+
+// Ctrl-C ends the client within 2 s (cancel, outputs); a second one at once,
+// even while the backend hangs and the cancel cannot complete
+TEST(ShippedBinaries, CtrlCEndsTheClientWithinTwoSecondsAndASecondOneAtOnce) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_int_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("int");
+  Child server = StartServer(dir, {"--backend", "stub", "--domain", domain, "--name", name, "--backend-options",
+                                   "{time_scale: 0.25, hang_at_step: 400}", "--step-timeout", "30"});
+  auto explore = [&](const std::string& tag) {
+    const std::string out = dir + "/" + tag;
+    return Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                  "--quiet", "--out", out},
+                 out + ".log");
+  };
+  {  // running: the cancel is answered, the outputs are the service's result
+    Child c = explore("once");
+    std::this_thread::sleep_for(1500ms);  // 10 ms a period: cycle ~120 of 400
+    const auto t0 = Clock::now();
+    kill(c.pid, SIGINT);
+    const int st = c.Wait();
+    EXPECT_LT(SecondsSince(t0), 2.0);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 4) << Slurp(dir + "/once.log");
+    EXPECT_TRUE(std::filesystem::exists(dir + "/once/report.json"));
+  }
+  {  // the backend hangs (cycle 400, ~4 s in): no answer comes, the client writes what it has
+    Child c = explore("hung");
+    std::this_thread::sleep_for(6s);
+    const auto t0 = Clock::now();
+    kill(c.pid, SIGINT);
+    const int st = c.Wait();
+    EXPECT_LT(SecondsSince(t0), 2.0);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 130) << Slurp(dir + "/hung.log");
+    EXPECT_EQ(ReportField(Slurp(dir + "/hung/report.json"), "partial"), "true");
+  }
+  {  // twice: at once
+    Child c = explore("twice");
+    std::this_thread::sleep_for(6s);
+    const auto t0 = Clock::now();
+    kill(c.pid, SIGINT);
+    std::this_thread::sleep_for(100ms);
+    kill(c.pid, SIGINT);
+    const int st = c.Wait();
+    EXPECT_LT(SecondsSince(t0), 0.6);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 130) << Slurp(dir + "/twice.log");
+  }
+  EXPECT_TRUE(server.Alive());
+  kill(server.pid, SIGKILL);
+  server.Wait();
+}
+
+// --timeout: cancel, and the outputs of what arrived
+TEST(ShippedBinaries, TimeoutWritesPartialOutputs) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_timeout_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("to");
+  Child server = StartServer(dir, {"--backend", "stub", "--domain", domain, "--name", name});
+  const std::string out = dir + "/explore";
+  Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                   "--quiet", "--timeout", "5", "--out", out},
+                  out + ".log");
+  const int st = c.Wait();
+  const std::string log = Slurp(out + ".log");
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 3) << log;
+  EXPECT_NE(log.find("timeout"), std::string::npos) << log;
+  const std::string report = Slurp(out + "/report.json");
+  EXPECT_EQ(ReportField(report, "partial"), "true") << report;
+  EXPECT_GT(std::stoi(ReportField(report, "steps").empty() ? "0" : ReportField(report, "steps")), 0) << report;
   kill(server.pid, SIGTERM);
   server.Wait();
 }

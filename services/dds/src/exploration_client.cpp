@@ -5,6 +5,7 @@
 #include <list>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "dds_participant.hpp"
@@ -36,6 +37,14 @@ class ExplorationClient::Impl {
   std::map<GoalId, GoalResult> results_;
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
   bool service_seen_ = false;
+  bool service_disposed_ = false;      // its announcement instance went NOT_ALIVE
+  Clock::time_point service_heard_{};  // its last announcement
+  fdds::InstanceHandle_t service_handle_;
+  bool LostLocked() const {
+    if (!service_seen_) return false;
+    return service_disposed_ ||
+           Clock::now() - service_heard_ > std::chrono::milliseconds(config_.service_lost_after_ms);
+  }
   std::vector<GoalId> answered_;  // goal requests to unregister
   std::mutex result_take_mutex_;  // OnResult may run on several transport threads
   msg::Result result_in_;
@@ -72,6 +81,9 @@ void ManyInstancesR(fdds::DataReaderQos& q) { ManyInstances(q.resource_limits(),
 ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
     : config_(std::move(config)), cb_(std::move(callbacks)) {
   using detail::TopicName;
+  if (config_.service_lost_after_ms < 500 || config_.service_lost_after_ms > 600000)
+    throw std::invalid_argument("client config 'service_lost_after_ms' = " +
+                                std::to_string(config_.service_lost_after_ms) + " must be in [500, 600000] ms");
   if (config_.client_id.empty()) config_.client_id = ToString(NewGoalId());
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
   const std::string& s = config_.service_name;
@@ -181,10 +193,21 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
   msg::ServiceInfo m;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
-    if (!info.valid_data || m.name().to_string() != config_.service_name) continue;
+    if (!info.valid_data) {  // disposed (a clean shutdown) or its writer gone
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (service_seen_ && info.instance_handle == service_handle_ &&
+          info.instance_state != fdds::ALIVE_INSTANCE_STATE)
+        service_disposed_ = true;
+      cv_.notify_all();
+      continue;
+    }
+    if (m.name().to_string() != config_.service_name) continue;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       service_seen_ = true;
+      service_disposed_ = false;
+      service_heard_ = Clock::now();
+      service_handle_ = info.instance_handle;
     }
     cv_.notify_all();
   }
@@ -266,13 +289,40 @@ std::optional<GoalStatusInfo> ExplorationClient::GetStatus(const GoalId& id, Dur
 
 std::optional<GoalStatusInfo> ExplorationClient::WaitForEnd(const GoalId& id, Duration timeout) {
   std::unique_lock<std::mutex> lock(impl_->mutex_);
-  impl_->cv_.wait_for(lock, timeout, [&] {
+  auto ended = [&] {
     auto it = impl_->status_.find(id);
     return it != impl_->status_.end() && IsTerminal(it->second.state);
-  });
+  };
+  const auto deadline = Clock::now() + timeout;
+  // in slices: silence is noticed by the clock, not by a notification
+  while (!ended()) {
+    if (impl_->sent_.count(id) && impl_->LostLocked()) {
+      GoalStatusInfo s;
+      auto it = impl_->status_.find(id);
+      if (it != impl_->status_.end()) s = it->second;
+      s.id = id;
+      s.client_id = impl_->config_.client_id;
+      s.state = GoalState::kAborted;
+      s.code = ReasonCode::kServiceLost;
+      s.message = impl_->service_disposed_
+                      ? "service '" + impl_->config_.service_name + "' shut down before the goal ended"
+                      : "service '" + impl_->config_.service_name + "' not heard from for " +
+                            std::to_string(impl_->config_.service_lost_after_ms) + " ms";
+      impl_->status_[id] = s;
+      break;
+    }
+    const auto now = Clock::now();
+    if (now >= deadline) break;
+    impl_->cv_.wait_for(lock, std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(100)));
+  }
   auto it = impl_->status_.find(id);
   if (it == impl_->status_.end()) return std::nullopt;
   return it->second;
+}
+
+bool ExplorationClient::ServiceLost() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  return impl_->LostLocked();
 }
 
 std::optional<GoalResult> ExplorationClient::WaitForResult(const GoalId& id, Duration timeout) {

@@ -280,6 +280,10 @@ void ExplorationService::Impl::WaitForPublishWork() {
 }
 
 void ExplorationService::Impl::DispatchLoop() {
+  // the announcement doubles as the service's heartbeat: clients take a
+  // silence of ClientConfig::service_lost_after_ms (3 s) as the service lost
+  constexpr auto kHeartbeat = std::chrono::milliseconds(1000);
+  auto last_beat = Clock::now();
   while (!stop_dispatch_) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -291,6 +295,10 @@ void ExplorationService::Impl::DispatchLoop() {
     TakeCancels();
     ReapAndStart();
     SweepRetention();
+    if (Clock::now() - last_beat >= kHeartbeat) {
+      Announce();
+      last_beat = Clock::now();
+    }
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.malformed_samples = part_->malformed();

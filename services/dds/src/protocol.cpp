@@ -70,6 +70,7 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kBackendFault: return "backend_fault";
     case ReasonCode::kBackendCrash: return "backend_crash";
     case ReasonCode::kBackendTimeout: return "backend_timeout";
+    case ReasonCode::kServiceLost: return "service_lost";
   }
   return "unknown";
 }

@@ -17,6 +17,10 @@ struct ClientConfig {
   std::string service_name = "tactex";  ///< the service addressed
   std::string client_id;                ///< empty: a fresh UUID
   std::string qos_profile_file;         ///< empty: the shipped profile
+  /// The service announces itself at least once a second; silent this long
+  /// [ms] (or disposed: it shut down) while a goal of ours has not ended,
+  /// WaitForEnd answers ABORTED service_lost. 500..600000.
+  int service_lost_after_ms = 3000;
 };
 
 /// Callbacks run on DDS listener threads; keep them short. Exceptions are
@@ -53,8 +57,13 @@ class ExplorationClient {
   /// history of the goal (its last states, oldest first), so its first answer
   /// can be an earlier state; WaitForEnd gives the final one.
   std::optional<GoalStatusInfo> GetStatus(const GoalId& id, Duration timeout);
-  /// Waits for a terminal status (REJECTED included).
+  /// Waits for a terminal status (REJECTED included). When the service is
+  /// lost (ClientConfig::service_lost_after_ms) before a goal this client sent
+  /// has ended, answers ABORTED with ReasonCode::kServiceLost (made here, not
+  /// by the service; later calls give the same answer).
   std::optional<GoalStatusInfo> WaitForEnd(const GoalId& id, Duration timeout);
+  /// True when the service went silent or shut down (see WaitForEnd).
+  bool ServiceLost() const;
   /// Waits for the result sample (not for REJECTED goals).
   std::optional<GoalResult> WaitForResult(const GoalId& id, Duration timeout);
   /// Samples the wrapped deserializers dropped.

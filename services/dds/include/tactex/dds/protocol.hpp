@@ -36,6 +36,7 @@ enum class ReasonCode : std::uint8_t {
   kBackendFault,    ///< the backend failed or the simulation became unstable
   kBackendCrash,    ///< the goal's worker process died (signal or exit); partial outputs kept
   kBackendTimeout,  ///< a backend call exceeded the service's deadline (the watchdog)
+  kServiceLost,     ///< client side: the service stopped announcing itself while the goal ran
 };
 const char* ReasonCodeName(ReasonCode c);
 
