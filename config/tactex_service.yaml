@@ -7,6 +7,7 @@ max_concurrent_goals: 2       # goals running at once, each in its own backend i
 goal_isolation: process       # each running goal in its own worker process (thread: in this process, no containment)
 backend_step_timeout_s: 5     # watchdog: a control period taking longer aborts the goal (backend_timeout)
 backend_start_timeout_s: 60   # worker start + backend configure, and the goal's end (evaluation), at most
+client_lost_policy: cancel    # a client gone (shut down, or silent for 3 s): cancel its goals | keep them running
 max_queued_goals: 8           # beyond that: REJECTED queue_full
 default_steps: 2500           # paper V: 2500 steps of T = 0.04 s
 max_steps: 100000

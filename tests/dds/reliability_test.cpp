@@ -506,5 +506,52 @@ TEST(ShippedBinaries, TimeoutWritesPartialOutputs) {
   server.Wait();
 }
 
+
+// kill -9 of a client mid-goal: its participant's 3 s lease runs out and the
+// service cancels its goal (client_lost_policy cancel); with keep, it runs on
+class ClientLost : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ClientLost, AKilledClientsGoalIsCanceledOrKeptByPolicy) {
+  const std::string policy = GetParam();
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_client_" + policy + "_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("cl");
+  {
+    std::ofstream y(dir + "/service.yaml");
+    y << "client_lost_policy: " << policy << "\nbackend_options: {time_scale: 0.25}\n";
+  }
+  Child server = StartServer(dir, {"--config", dir + "/service.yaml", "--backend", "stub", "--domain", domain, "--name",
+                                   name});
+  const std::string out = dir + "/explore";
+  Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                   "--steps", "600", "--quiet", "--out", out},
+                  out + ".log");
+  ASSERT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("ACCEPTED") != std::string::npos; }, 10s));
+  std::this_thread::sleep_for(1s);
+  kill(c.pid, SIGKILL);
+  c.Wait();
+  const auto killed = Clock::now();
+  if (policy == "cancel") {
+    EXPECT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find(" CANCELED") != std::string::npos; }, 10s))
+        << Slurp(dir + "/server.log");
+    const double took = SecondsSince(killed);
+    EXPECT_LT(took, 5.0) << Slurp(dir + "/server.log");
+    EXPECT_NE(Slurp(dir + "/server.log").find("left the domain"), std::string::npos);
+    std::printf("client killed: its goal CANCELED %.2f s later\n", took);
+  } else {
+    // 660 periods at 10 ms: the goal ends by itself ~7 s after it started
+    EXPECT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find(" SUCCEEDED") != std::string::npos; }, 30s))
+        << Slurp(dir + "/server.log");
+    EXPECT_EQ(Slurp(dir + "/server.log").find("canceling"), std::string::npos);
+  }
+  EXPECT_TRUE(server.Alive());
+  kill(server.pid, SIGTERM);
+  server.Wait();
+}
+
+INSTANTIATE_TEST_SUITE_P(Policy, ClientLost, ::testing::Values("cancel", "keep"),
+                         [](const auto& info) { return info.param; });
+
 }  // namespace
 }  // namespace tactex::dds::test

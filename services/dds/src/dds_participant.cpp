@@ -24,14 +24,41 @@ void LoadQosProfiles(const std::string& path) {
 
 ReturnCode_t Participant::ReturnOk() { return ReturnCode_t::RETCODE_OK; }
 
-Participant::Participant(int domain_id, const std::string& qos_file, const std::string& name) {
+ParticipantId WriterParticipant(const fdds::SampleInfo& info) {
+  ParticipantId id{};
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = info.publication_handle.value[i];
+  return id;
+}
+
+class Participant::LossListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit LossListener(std::function<void(const ParticipantId&)> fn) : fn_(std::move(fn)) {}
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (info.status != Info::REMOVED_PARTICIPANT && info.status != Info::DROPPED_PARTICIPANT) return;
+    ParticipantId id{};
+    for (std::size_t i = 0; i < id.size(); ++i) id[i] = info.info.m_guid.guidPrefix.value[i];
+    try {
+      fn_(id);
+    } catch (...) {
+    }
+  }
+
+ private:
+  std::function<void(const ParticipantId&)> fn_;
+};
+
+Participant::Participant(int domain_id, const std::string& qos_file, const std::string& name,
+                         std::function<void(const ParticipantId&)> on_lost) {
   LoadQosProfiles(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("tactex_participant", qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile 'tactex_participant'");
   qos.name(name);
-  participant_ = factory->create_participant(domain_id, qos);
+  if (on_lost) loss_listener_ = std::make_unique<LossListener>(std::move(on_lost));
+  // only discovery reaches this listener: every other status stays with its entity
+  participant_ = factory->create_participant(domain_id, qos, loss_listener_.get(), fdds::StatusMask::none());
   if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -43,6 +70,7 @@ Participant::Participant(int domain_id, const std::string& qos_file, const std::
 
 Participant::~Participant() {
   if (!participant_) return;
+  participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

@@ -8,7 +8,10 @@
 #include <mutex>
 #include <string>
 
+#include <array>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -67,10 +70,18 @@ inline constexpr const char* kServicesTopic = "tactex/services";
 /// throws std::runtime_error if it cannot be parsed.
 void LoadQosProfiles(const std::string& path);
 
+/// The 12-byte GUID prefix that names one participant (a process's DDS node).
+using ParticipantId = std::array<std::uint8_t, 12>;
+/// The participant that wrote a sample (from SampleInfo::publication_handle).
+ParticipantId WriterParticipant(const fdds::SampleInfo& info);
+
 class Participant {
  public:
-  /// Throws std::runtime_error on failure.
-  Participant(int domain_id, const std::string& qos_file, const std::string& name);
+  /// Throws std::runtime_error on failure. `on_lost` (optional) is called on
+  /// a Fast DDS thread when another participant leaves the domain: removed
+  /// (it shut down) or dropped (its lease ran out: killed, or cut off).
+  Participant(int domain_id, const std::string& qos_file, const std::string& name,
+              std::function<void(const ParticipantId&)> on_lost = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -112,6 +123,8 @@ class Participant {
   fdds::DataReader* MakeReader(fdds::Topic* t, const std::string& profile, fdds::DataReaderListener* l,
                                const std::function<void(fdds::DataReaderQos&)>& tune);
 
+  class LossListener;
+  std::unique_ptr<LossListener> loss_listener_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -51,7 +51,8 @@ class ExplorationService::Impl {
   void DispatchLoop();
   void TakeGoals();
   void TakeCancels();
-  void HandleGoal(const msg::GoalRequest& m);
+  void HandleGoal(const msg::GoalRequest& m, const detail::ParticipantId& from);
+  void CancelGoalsOfLostClients();
   void CancelRecord(const RecordPtr& rec, bool during_shutdown);
   void StartWorker(const RecordPtr& rec);
   void ReapAndStart();
@@ -89,6 +90,8 @@ class ExplorationService::Impl {
   int running_goals_ = 0;
   std::atomic<bool> stop_dispatch_{false};
   std::thread dispatcher_;
+  std::mutex lost_mutex_;  // participants that left, for the dispatcher
+  std::vector<detail::ParticipantId> lost_participants_;
 
   // Publisher wake-up. The control loop sets publish_flag_ and pays for a
   // condition-variable notify only while the publisher sleeps. Progress does
@@ -164,7 +167,14 @@ void ExplorationService::Impl::ProbeBackend() {
 void ExplorationService::Impl::CreateEndpoints() {
   using detail::TopicName;
   const std::string& s = config_.service_name;
-  part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file, "tactex-service-" + s);
+  part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file, "tactex-service-" + s,
+                                                [this](const detail::ParticipantId& p) {
+                                                  {
+                                                    std::lock_guard<std::mutex> lock(lost_mutex_);
+                                                    lost_participants_.push_back(p);
+                                                  }
+                                                  NotifyDispatcher();
+                                                });
   // histories sized from the validated limits (a full KEEP_LAST history never blocks write())
   const int keep = config_.max_retained_goals + config_.max_concurrent_goals + config_.max_queued_goals + 64;
   auto keyed = [keep](fdds::DataWriterQos& q) {
@@ -293,6 +303,7 @@ void ExplorationService::Impl::DispatchLoop() {
     if (stop_dispatch_) break;
     TakeGoals();
     TakeCancels();
+    CancelGoalsOfLostClients();
     ReapAndStart();
     SweepRetention();
     if (Clock::now() - last_beat >= kHeartbeat) {
@@ -314,11 +325,11 @@ void ExplorationService::Impl::TakeGoals() {
     if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
     if (rc != detail::ReturnCode_t::RETCODE_OK) continue;  // dropped by the wrapped deserializer
     if (!info.valid_data) continue;
-    HandleGoal(m);
+    HandleGoal(m, detail::WriterParticipant(info));
   }
 }
 
-void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
+void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detail::ParticipantId& from) {
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.goals_received;
@@ -373,6 +384,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m) {
   auto rec = std::make_shared<GoalRecord>();
   rec->id = goal.spec.id;
   rec->client_id = goal.client_id;
+  rec->client_participant = from;
   rec->scene_name = goal.spec.scene_name;
   std::unique_lock<std::mutex> lock(mutex_);
   const bool slot = running_goals_ < config_.max_concurrent_goals && queue_.empty();
@@ -470,6 +482,27 @@ void ExplorationService::Impl::TakeCancels() {
       }
     }
     for (auto& rec : targets) CancelRecord(rec, false);
+  }
+}
+
+// a client's participant left the domain: its unfinished goals end (policy cancel)
+void ExplorationService::Impl::CancelGoalsOfLostClients() {
+  std::vector<detail::ParticipantId> lost;
+  {
+    std::lock_guard<std::mutex> lock(lost_mutex_);
+    lost.swap(lost_participants_);
+  }
+  if (lost.empty() || config_.client_lost_policy == "keep") return;
+  std::vector<RecordPtr> targets;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [id, rec] : records_)
+      if (!rec->ended && std::find(lost.begin(), lost.end(), rec->client_participant) != lost.end())
+        targets.push_back(rec);
+  }
+  for (auto& rec : targets) {
+    Log("goal " + ToString(rec->id) + ": client " + rec->client_id + " left the domain; canceling (client_lost_policy)");
+    CancelRecord(rec, false);
   }
 }
 

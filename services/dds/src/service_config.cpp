@@ -44,6 +44,7 @@ void ServiceConfig::Validate() const {
         "progress_min_interval_ms", "in [0, 1000] ms");
   Range(result_warm_reserve_mb >= 0 && result_warm_reserve_mb <= 1024, "result_warm_reserve_mb", "in [0, 1024] MiB");
   Range(goal_isolation == "process" || goal_isolation == "thread", "goal_isolation", "'process' or 'thread'");
+  Range(client_lost_policy == "cancel" || client_lost_policy == "keep", "client_lost_policy", "'cancel' or 'keep'");
   Range(std::isfinite(backend_step_timeout_s) && backend_step_timeout_s >= 0.1 && backend_step_timeout_s <= 3600.0,
         "backend_step_timeout_s", "in [0.1, 3600] s");
   Range(std::isfinite(backend_start_timeout_s) && backend_start_timeout_s >= 1.0 && backend_start_timeout_s <= 3600.0,
@@ -90,6 +91,7 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "backend_step_timeout_s") c.backend_step_timeout_s = v.as<double>();
       else if (key == "backend_start_timeout_s") c.backend_start_timeout_s = v.as<double>();
       else if (key == "worker_executable") c.worker_executable = v.as<std::string>();
+      else if (key == "client_lost_policy") c.client_lost_policy = v.as<std::string>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
@@ -127,6 +129,7 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "backend_step_timeout_s" << YAML::Value << c.backend_step_timeout_s;
   out << YAML::Key << "backend_start_timeout_s" << YAML::Value << c.backend_start_timeout_s;
   out << YAML::Key << "worker_executable" << YAML::Value << c.worker_executable;
+  out << YAML::Key << "client_lost_policy" << YAML::Value << c.client_lost_policy;
   out << YAML::EndMap;
   return out.c_str();
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Private: per-goal bookkeeping of the service.
+#include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@ struct GoalRecord {
   using Clock = std::chrono::steady_clock;
   GoalId id{};
   std::string client_id;
+  std::array<std::uint8_t, 12> client_participant{};  ///< who wrote the goal (DDS GUID prefix)
   std::string scene_name;
   GoalStatusInfo status;            ///< last published (guarded by the status mutex)
   std::optional<ValidGoal> goal;    ///< while queued

@@ -51,6 +51,11 @@ struct ServiceConfig {
   double backend_start_timeout_s = 60.0;
   /// The worker program; empty: the one built or installed with this library.
   std::string worker_executable;
+  /// What happens to a client's unfinished goals when its DDS participant
+  /// leaves the domain (shut down, or its 3 s lease ran out: killed or cut
+  /// off): "cancel" (default: queued ones end CANCELED, running ones are
+  /// canceled) or "keep" (they run to the end: fire and forget).
+  std::string client_lost_policy = "cancel";
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };
