@@ -155,7 +155,11 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   cc.qos_profile_file = conn.qos;
   dds::ExplorationClient client(cc, cb);
   if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
-    std::cerr << "no service '" << conn.service << "' on domain " << conn.domain << "\n";
+    const auto seen = client.SeenServices();
+    std::cerr << "no service '" << conn.service << "' on domain " << conn.domain << " (";
+    if (seen.empty()) std::cerr << "no service answered at all";
+    for (std::size_t i = 0; i < seen.size(); ++i) std::cerr << (i ? ", " : "services seen: ") << seen[i];
+    std::cerr << ")\n";
     return 2;
   }
   client.SendGoal(goal);
@@ -317,7 +321,10 @@ int Cancel(const Common& c, const std::string& goal_id, bool all, const std::str
     if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
     client.Cancel(id);
     auto st = client.WaitForEnd(id, 10000ms);
-    std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer") << "\n";
+    std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer");
+    if (st && st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << "): " << st->message;
+    std::cout << "\n";
+    if (!st || st->state == dds::GoalState::kRejected) return 2;
   }
   std::this_thread::sleep_for(300ms);  // let the reliable cancel reach the service
   return 0;

@@ -553,5 +553,28 @@ TEST_P(ClientLost, AKilledClientsGoalIsCanceledOrKeptByPolicy) {
 INSTANTIATE_TEST_SUITE_P(Policy, ClientLost, ::testing::Values("cancel", "keep"),
                          [](const auto& info) { return info.param; });
 
+
+// a goal to a service name no one serves: the client says so and names the
+// services it did find
+TEST(ShippedBinaries, AGoalToAnUnknownServiceListsTheServicesFound) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_name_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("named");
+  Child server = StartServer(dir, {"--backend", "stub", "--domain", domain, "--name", name});
+  const std::string out = dir + "/explore";
+  Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name + "-typo", "--scene",
+                   "sphere_r50_close", "--quiet", "--out", out},
+                  out + ".log");
+  const int st = c.Wait();
+  const std::string log = Slurp(out + ".log");
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << log;
+  EXPECT_NE(log.find("no service '" + name + "-typo'"), std::string::npos) << log;
+  EXPECT_NE(log.find("services seen: "), std::string::npos) << log;
+  EXPECT_NE(log.find(name), std::string::npos) << log;
+  kill(server.pid, SIGTERM);
+  server.Wait();
+}
+
 }  // namespace
 }  // namespace tactex::dds::test

@@ -195,6 +195,49 @@ TEST(Robustness, MalformedSampleIsDroppedAndCountedReaderSurvives) {
   EXPECT_EQ(ok.state, GoalState::kSucceeded) << "the goal reader must survive a malformed sample";
 }
 
+// no request goes unanswered, no string is cut silently
+TEST(Robustness, EveryRequestIsAnsweredAndNothingIsTruncated) {
+  ServiceConfig cfg = MakeConfig("stub");
+  ExplorationService service(cfg);
+  service.Start();
+  ExplorationClient client(ClientFor(cfg));
+  ASSERT_TRUE(client.WaitForService(kWait));
+
+  // a cancel of a goal id the service never saw
+  const GoalId unknown = NewGoalId();
+  client.Cancel(unknown);
+  auto st = client.WaitForEnd(unknown, 10s);
+  ASSERT_TRUE(st.has_value()) << "the cancel got no answer";
+  EXPECT_EQ(st->state, GoalState::kRejected);
+  EXPECT_EQ(st->code, ReasonCode::kUnknownGoal) << st->message;
+
+  // an invalid client id: the rejection is addressed to it as sent
+  ClientConfig bad = ClientFor(cfg);
+  bad.client_id = "tab\there";
+  ExplorationClient bad_client(bad);
+  ASSERT_TRUE(bad_client.WaitForService(kWait));
+  const GoalStatusInfo rej = Answer(bad_client, SphereGoal(50));
+  EXPECT_EQ(rej.state, GoalState::kRejected);
+  EXPECT_EQ(rej.code, ReasonCode::kInvalidField);
+  EXPECT_NE(rej.message.find("client_id"), std::string::npos) << rej.message;
+
+  // longer than the wire carries: refused at the sender, naming the field
+  GoalSpec long_name = SphereGoal(50);
+  long_name.scene_name = std::string(68, 's');
+  try {
+    client.SendGoal(long_name);
+    ADD_FAILURE() << "a 68-character scene_name was sent";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("scene_name is 68 characters long; at most 63"), std::string::npos) << e.what();
+  }
+  ClientConfig long_id = ClientFor(cfg);
+  long_id.client_id = std::string(68, 'c');
+  EXPECT_THROW(ExplorationClient{long_id}, std::invalid_argument);
+
+  // and the service still serves
+  EXPECT_EQ(Answer(client, SphereGoal(50)).state, GoalState::kSucceeded);
+}
+
 // one KEEP_ALL reader that never takes, on every topic the loop feeds
 TEST(Robustness, StalledReaderDoesNotSlowTheControlLoop) {
   ServiceConfig cfg = MakeConfig("stub");

@@ -37,6 +37,7 @@ class ExplorationClient::Impl {
   std::map<GoalId, GoalResult> results_;
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
   bool service_seen_ = false;
+  std::set<std::string> seen_services_;  // every service name announced on the domain
   bool service_disposed_ = false;      // its announcement instance went NOT_ALIVE
   Clock::time_point service_heard_{};  // its last announcement
   fdds::InstanceHandle_t service_handle_;
@@ -85,6 +86,9 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
     throw std::invalid_argument("client config 'service_lost_after_ms' = " +
                                 std::to_string(config_.service_lost_after_ms) + " must be in [500, 600000] ms");
   if (config_.client_id.empty()) config_.client_id = ToString(NewGoalId());
+  if (config_.client_id.size() > 63 || config_.service_name.size() > 63)
+    throw std::invalid_argument(std::string(config_.client_id.size() > 63 ? "client_id" : "service_name") +
+                                " is longer than the 63 characters the protocol carries");
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
   const std::string& s = config_.service_name;
   part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
@@ -116,6 +120,9 @@ void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
       std::lock_guard<std::mutex> lock(mutex_);
       // a duplicate-id rejection addressed to another client is not ours
       if (sent_.count(s.id) && s.client_id != config_.client_id) continue;
+      // our own cancel overtook our goal (two topics, no order between them):
+      // the goal is not ended by that
+      if (sent_.count(s.id) && s.code == ReasonCode::kUnknownGoal) continue;
       auto it = status_.find(s.id);
       if (it != status_.end()) {
         if (IsTerminal(it->second.state) && it->second.client_id == s.client_id) continue;
@@ -201,6 +208,10 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
       cv_.notify_all();
       continue;
     }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seen_services_.insert(m.name().to_string());
+    }
     if (m.name().to_string() != config_.service_name) continue;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -235,7 +246,20 @@ bool ExplorationClient::WaitForService(Duration timeout) {
   return false;
 }
 
+namespace {
+// the wire's bounded strings would cut longer ones silently: refuse them here
+void Bounded(const std::string& v, std::size_t max, const std::string& field) {
+  if (v.size() > max)
+    throw std::invalid_argument(field + " is " + std::to_string(v.size()) + " characters long; at most " +
+                                std::to_string(max) + " are allowed");
+}
+}  // namespace
+
 GoalId ExplorationClient::SendGoal(GoalSpec goal) {
+  Bounded(goal.scene_name, 63, "scene_name");
+  if (goal.object) Bounded(goal.object->mesh_path, 255, "scene.mesh_path");
+  if (goal.params.size() > 64) throw std::invalid_argument("params: at most 64 overrides, got " + std::to_string(goal.params.size()));
+  for (const auto& [name, value] : goal.params) Bounded(name, 63, "params name '" + name + "'");
   bool zero = true;
   for (auto b : goal.id) zero &= (b == 0);
   if (zero) goal.id = NewGoalId();
@@ -318,6 +342,11 @@ std::optional<GoalStatusInfo> ExplorationClient::WaitForEnd(const GoalId& id, Du
   auto it = impl_->status_.find(id);
   if (it == impl_->status_.end()) return std::nullopt;
   return it->second;
+}
+
+std::vector<std::string> ExplorationClient::SeenServices() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  return {impl_->seen_services_.begin(), impl_->seen_services_.end()};
 }
 
 bool ExplorationClient::ServiceLost() const {

@@ -339,10 +339,13 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     ++stats_.ignored_samples;
     return;
   }
-  const std::string client = detail::PrintableId(m.client_id().to_string(), false) ? m.client_id().to_string() : std::string("unknown");
+  // answers carry the client id as sent, valid or not: the status topic's key
+  // is (goal id, client id), and the sender looks for its own
+  const std::string client = m.client_id().to_string();
+  const std::string client_shown = detail::PrintableId(client, false) ? client : std::string("(invalid client id)");
   auto reject = [&](ReasonCode code, const std::string& why) {
     PublishReject(m.goal_id(), client, code, why);
-    Log("goal " + ToString(m.goal_id()) + " from " + client + " REJECTED (" + ReasonCodeName(code) + "): " + why);
+    Log("goal " + ToString(m.goal_id()) + " from " + client_shown + " REJECTED (" + ReasonCodeName(code) + "): " + why);
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.goals_rejected;
   };
@@ -371,7 +374,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
       records_[rec->id] = rec;
     }
     PublishStatus(rec, GoalState::kRejected, why->code, why->message);
-    Log("goal " + ToString(m.goal_id()) + " from " + client + " REJECTED (" + ReasonCodeName(why->code) +
+    Log("goal " + ToString(m.goal_id()) + " from " + client_shown + " REJECTED (" + ReasonCodeName(why->code) +
         "): " + why->message);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -471,6 +474,7 @@ void ExplorationService::Impl::TakeCancels() {
       continue;
     }
     std::vector<RecordPtr> targets;
+    bool unknown = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (m.all_of_client()) {
@@ -479,7 +483,13 @@ void ExplorationService::Impl::TakeCancels() {
       } else {
         auto it = records_.find(m.goal_id());
         if (it != records_.end() && !it->second->ended) targets.push_back(it->second);
+        unknown = it == records_.end();
       }
+    }
+    if (unknown) {  // answered, so the sender does not wait out its timeout
+      PublishReject(m.goal_id(), m.client_id().to_string(), ReasonCode::kUnknownGoal,
+                    "cancel: goal_id " + ToString(m.goal_id()) + " is not a goal of this service");
+      Log("cancel of unknown goal " + ToString(m.goal_id()) + " REJECTED (unknown_goal)");
     }
     for (auto& rec : targets) CancelRecord(rec, false);
   }

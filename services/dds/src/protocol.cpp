@@ -71,6 +71,7 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kBackendCrash: return "backend_crash";
     case ReasonCode::kBackendTimeout: return "backend_timeout";
     case ReasonCode::kServiceLost: return "service_lost";
+    case ReasonCode::kUnknownGoal: return "unknown_goal";
   }
   return "unknown";
 }

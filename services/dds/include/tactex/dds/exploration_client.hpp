@@ -37,7 +37,8 @@ struct ClientCallbacks {
 class ExplorationClient {
  public:
   using Duration = std::chrono::milliseconds;
-  /// Throws std::runtime_error when the participant cannot be created.
+  /// Throws std::runtime_error when the participant cannot be created,
+  /// std::invalid_argument for a client id or service name over 63 characters.
   explicit ExplorationClient(ClientConfig config, ClientCallbacks callbacks = {});
   ~ExplorationClient();
   ExplorationClient(const ExplorationClient&) = delete;
@@ -47,7 +48,9 @@ class ExplorationClient {
   /// True once the service announced itself and its goal reader matched ours.
   bool WaitForService(Duration timeout);
   /// Publishes the goal (id assigned if zero) and returns its id. The answer
-  /// (ACCEPTED or REJECTED) arrives as status.
+  /// (ACCEPTED or REJECTED) arrives as status. Throws std::invalid_argument
+  /// for strings longer than the wire carries (scene_name, parameter names:
+  /// 63; mesh_path: 255) or more than 64 parameter overrides.
   GoalId SendGoal(GoalSpec goal);
   /// Cancels one goal / every goal of this client.
   void Cancel(const GoalId& id);
@@ -64,6 +67,8 @@ class ExplorationClient {
   std::optional<GoalStatusInfo> WaitForEnd(const GoalId& id, Duration timeout);
   /// True when the service went silent or shut down (see WaitForEnd).
   bool ServiceLost() const;
+  /// Names of every service that announced itself on the domain so far.
+  std::vector<std::string> SeenServices() const;
   /// Waits for the result sample (not for REJECTED goals).
   std::optional<GoalResult> WaitForResult(const GoalId& id, Duration timeout);
   /// Samples the wrapped deserializers dropped.

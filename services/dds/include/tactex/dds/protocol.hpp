@@ -37,6 +37,7 @@ enum class ReasonCode : std::uint8_t {
   kBackendCrash,    ///< the goal's worker process died (signal or exit); partial outputs kept
   kBackendTimeout,  ///< a backend call exceeded the service's deadline (the watchdog)
   kServiceLost,     ///< client side: the service stopped announcing itself while the goal ran
+  kUnknownGoal,     ///< a cancel named a goal id the service does not know (REJECTED)
 };
 const char* ReasonCodeName(ReasonCode c);
 
