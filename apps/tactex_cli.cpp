@@ -108,6 +108,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   Common conn = c;
   std::unique_ptr<dds::ExplorationService> service;
   if (local) {
+    // an in-process service: its DDS traffic stays on this host (UDP on
+    // 127.0.0.1 and shared memory); TACTEX_DDS_LOCALHOST=0 overrides
+    setenv("TACTEX_DDS_LOCALHOST", "1", 0);
     dds::ServiceConfig cfg;
     if (!ls.config_file.empty()) cfg = dds::LoadServiceConfig(ls.config_file);
     cfg.backend = ls.backend;

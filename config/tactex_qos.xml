@@ -17,6 +17,12 @@
         <transport_id>tactex_udp</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
+      <!-- this host only: tests and `tactex explore --local` (TACTEX_DDS_LOCALHOST=1) -->
+      <transport_descriptor>
+        <transport_id>tactex_udp_localhost</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="tactex_participant">
       <rtps>
@@ -28,6 +34,23 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <!-- a participant not heard from for 3 s is dropped: the service then
              applies client_lost_policy to that client's goals -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+    <!-- the same, with UDP on 127.0.0.1 only: nothing leaves this host -->
+    <participant profile_name="tactex_participant_localhost">
+      <rtps>
+        <name>tactex</name>
+        <userTransports>
+          <transport_id>tactex_shm</transport_id>
+          <transport_id>tactex_udp_localhost</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>3</sec></leaseDuration>

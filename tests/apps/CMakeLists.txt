@@ -35,3 +35,7 @@ set_tests_properties(apps.explore_rejects_bad_backend_options PROPERTIES
 add_test(NAME apps.experiments_smoke
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_smoke_test.py ${CMAKE_SOURCE_DIR} ${_tactex})
 set_tests_properties(apps.experiments_smoke PROPERTIES TIMEOUT 600)
+
+# DDS traffic of every test stays on this host (UDP on 127.0.0.1, shared memory)
+get_property(_apps_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${_apps_tests} APPEND PROPERTY ENVIRONMENT TACTEX_DDS_LOCALHOST=1)

@@ -17,7 +17,7 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
     LIBS tactex::dds tactex::scenes tactex::exploration TIMEOUT 900 LABELS reliability)
   tactex_add_test(tactex_dds_soak_test
     SOURCES soak_test.cpp
-    LIBS tactex::dds tactex::scenes TIMEOUT 1200 LABELS "reliability;soak")
+    LIBS tactex::dds tactex::scenes TIMEOUT 1200 LABELS reliability-soak)
   foreach(t tactex_dds_reliability_test tactex_dds_soak_test)
     add_dependencies(${t} tactex-server tactex)
   endforeach()

@@ -1,5 +1,6 @@
 #include "dds_participant.hpp"
 
+#include <cstdlib>
 #include <set>
 #include <stdexcept>
 
@@ -53,8 +54,12 @@ Participant::Participant(int domain_id, const std::string& qos_file, const std::
   LoadQosProfiles(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile("tactex_participant", qos) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile 'tactex_participant'");
+  // TACTEX_DDS_LOCALHOST=1: UDP bound to 127.0.0.1 (and shared memory), so
+  // nothing this participant sends leaves the host (tests, --local runs)
+  const char* lh = std::getenv("TACTEX_DDS_LOCALHOST");
+  const std::string profile = lh && std::string(lh) == "1" ? "tactex_participant_localhost" : "tactex_participant";
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
   qos.name(name);
   if (on_lost) loss_listener_ = std::make_unique<LossListener>(std::move(on_lost));
   // only discovery reaches this listener: every other status stays with its entity
