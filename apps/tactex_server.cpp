@@ -1,6 +1,7 @@
 // tactex-server: the DDS exploration service over one HAL backend.
 //   tactex-server --backend NAME --domain N [--config FILE] [--name NAME]
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -25,7 +26,7 @@ void Log(const std::string& line) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tactex exploration service (Fast DDS)"};
-  std::string config_file, backend, name, backend_options, isolation;
+  std::string config_file, backend, name, backend_options, isolation, state_dir;
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;
   app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--step-timeout", step_timeout,
                  "watchdog [s]: a control period taking longer aborts the goal as backend_timeout (default 5)")
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--state-dir", state_dir,
+                 "where goal ids, final states and results survive a restart (SQLite); 'none': nowhere "
+                 "(default: the config's state_dir, else $XDG_STATE_HOME/tactex or ~/.local/state/tactex)");
   CLI11_PARSE(app, argc, argv);
 
   // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
@@ -60,6 +64,13 @@ int main(int argc, char** argv) {
     if (!backend_options.empty()) cfg.backend_options_yaml = backend_options;
     if (!isolation.empty()) cfg.goal_isolation = isolation;
     if (step_timeout > 0.0) cfg.backend_step_timeout_s = step_timeout;
+    if (!state_dir.empty()) cfg.state_dir = state_dir == "none" ? "" : state_dir;
+    else if (cfg.state_dir.empty()) {
+      const char* xdg = std::getenv("XDG_STATE_HOME");
+      const char* home = std::getenv("HOME");
+      if (xdg && *xdg) cfg.state_dir = std::string(xdg) + "/tactex";
+      else if (home && *home) cfg.state_dir = std::string(home) + "/.local/state/tactex";
+    }
     tactex::dds::ExplorationService service(cfg, Log);
     service.Start();
     int sig = 0;

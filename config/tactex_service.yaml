@@ -8,6 +8,7 @@ goal_isolation: process       # each running goal in its own worker process (thr
 backend_step_timeout_s: 5     # watchdog: a control period taking longer aborts the goal (backend_timeout)
 backend_start_timeout_s: 60   # worker start + backend configure, and the goal's end (evaluation), at most
 client_lost_policy: cancel    # a client gone (shut down, or silent for 3 s): cancel its goals | keep them running
+# state_dir: /var/lib/tactex  # goal ids, final states, results (SQLite); tactex-server: ~/.local/state/tactex
 max_queued_goals: 8           # beyond that: REJECTED queue_full
 default_steps: 2500           # paper V: 2500 steps of T = 0.04 s
 max_steps: 100000

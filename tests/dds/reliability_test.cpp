@@ -317,6 +317,11 @@ std::string Slurp(const std::string& path) {
 
 // tactex-server with these arguments, its log in dir/server.log, once it serves
 Child StartServer(const std::string& dir, std::vector<std::string> args) {
+  // its goal state in the test's folder, not in the user's ~/.local/state
+  if (std::find(args.begin(), args.end(), "--state-dir") == args.end()) {
+    args.push_back("--state-dir");
+    args.push_back(dir + "/state");
+  }
   args.insert(args.begin(), TACTEX_BINARY_DIR "/apps/tactex-server");
   Child server = Spawn(args, dir + "/server.log");
   EXPECT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
@@ -574,6 +579,76 @@ TEST(ShippedBinaries, AGoalToAnUnknownServiceListsTheServicesFound) {
   EXPECT_NE(log.find(name), std::string::npos) << log;
   kill(server.pid, SIGTERM);
   server.Wait();
+}
+
+
+// kill -9 and restart on the same state directory: the goal the old server
+// was running is re-delivered by its still-waiting client and answered
+// ABORTED service_restart, never run again; a goal that had finished is
+// answered from the store with its result
+TEST(ShippedBinaries, ARestartedServerNeverRunsAGoalAcceptedBefore) {
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_restart_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("restart");
+  const std::vector<std::string> args{"--backend", "stub", "--domain", domain, "--name", name, "--backend-options",
+                                      "{time_scale: 0.5}"};
+  Child first = StartServer(dir, args);
+  ClientConfig cc;
+  cc.domain_id = TestDomain();
+  cc.service_name = name;
+  cc.service_lost_after_ms = 600000;  // this client waits through the restart
+  ExplorationClient client(cc);
+  ASSERT_TRUE(client.WaitForService(kWait));
+  const GoalId done = client.SendGoal(SphereGoal(100));
+  auto end_done = client.WaitForEnd(done, kWait);
+  ASSERT_TRUE(end_done && end_done->state == GoalState::kSucceeded);
+  auto res_done = client.WaitForResult(done, kWait);
+  ASSERT_TRUE(res_done.has_value());
+  const GoalId running = client.SendGoal(SphereGoal(2500));
+  ASSERT_TRUE(Eventually([&] {
+    auto st = client.GetStatus(running, 100ms);
+    return st && st->state == GoalState::kExecuting;
+  }));
+  std::this_thread::sleep_for(500ms);
+  kill(first.pid, SIGKILL);
+  first.Wait();
+  std::filesystem::rename(dir + "/server.log", dir + "/server1.log");
+
+  Child second = StartServer(dir, args);
+  auto end_running = client.WaitForEnd(running, 30s);
+  ASSERT_TRUE(end_running.has_value());
+  EXPECT_EQ(end_running->state, GoalState::kAborted);
+  EXPECT_EQ(end_running->code, ReasonCode::kServiceRestart) << end_running->message;
+  const std::string log = Slurp(dir + "/server.log");
+  EXPECT_EQ(log.find(ToString(running) + " from " + client.client_id() + " ACCEPTED"), std::string::npos)
+      << "the restarted server ran the old goal again:\n" << log;
+  EXPECT_NE(log.find("was accepted before a restart"), std::string::npos) << log;
+
+  // the finished goal, sent again under the same client id: the stored answer
+  ClientConfig again = cc;
+  again.client_id = client.client_id();
+  ExplorationClient resend(again);
+  ASSERT_TRUE(resend.WaitForService(kWait));
+  GoalSpec same = SphereGoal(100);
+  same.id = done;
+  resend.SendGoal(same);
+  auto end_again = resend.WaitForEnd(done, 30s);
+  ASSERT_TRUE(end_again.has_value());
+  EXPECT_EQ(end_again->state, GoalState::kSucceeded);
+  auto res_again = resend.WaitForResult(done, 30s);
+  ASSERT_TRUE(res_again.has_value());
+  EXPECT_TRUE(SameCloud(res_again->cloud, res_done->cloud));
+  EXPECT_EQ(Slurp(dir + "/server.log").find(ToString(done) + " from " + client.client_id() + " ACCEPTED"),
+            std::string::npos);
+
+  // and new goals run
+  const GoalId fresh = client.SendGoal(SphereGoal(50));
+  auto end_fresh = client.WaitForEnd(fresh, kWait);
+  ASSERT_TRUE(end_fresh.has_value());
+  EXPECT_EQ(end_fresh->state, GoalState::kSucceeded);
+  kill(second.pid, SIGTERM);
+  second.Wait();
 }
 
 }  // namespace

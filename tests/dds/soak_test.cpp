@@ -60,8 +60,10 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
       // (docs/RELIABILITY.md, known problems: it reproduces the result loss)
       << "max_retained_goals: " << Retained(kGoals + 100) << "\n";
   }
-  std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml";
-  char* argv[] = {exe.data(), flag.data(), file.data(), nullptr};
+  // every goal also goes through the server's SQLite state store
+  std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml",
+              state_flag = "--state-dir", state = dir + "/state";
+  char* argv[] = {exe.data(), flag.data(), file.data(), state_flag.data(), state.data(), nullptr};
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   const std::string log = dir + "/server.log";

@@ -15,11 +15,13 @@
 
 #include "dds_participant.hpp"
 #include "goal_process.hpp"
+#include "goal_store.hpp"
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
 #include "service_state.hpp"
 #include "tactex/hal/hardware_handle.hpp"
 #include "warm_heap_reserve.hpp"
+#include "worker_pipe.hpp"
 
 namespace tactex::dds {
 
@@ -64,7 +66,8 @@ class ExplorationService::Impl {
   void PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg, int queue_pos = -1);
   void PublishReject(const GoalId& id, const std::string& client, ReasonCode code, const std::string& msg);
   void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
-  void WriteResult(const RecordPtr& rec, const GoalResult& r);
+  /// the result sample's CDR when a state store keeps it, else empty
+  std::string WriteResult(const RecordPtr& rec, const GoalResult& r);
   void MarkEnded(const RecordPtr& rec);
   void NotifyPublisher();
   void WaitForPublishWork();
@@ -107,11 +110,16 @@ class ExplorationService::Impl {
 
   std::mutex status_mutex_;  // status writes are ordered per goal
   msg::Result result_sample_;  // reused: the full cloud is large
+  std::mutex result_sample_mutex_;
   // resident heap for the next result's payload, refilled by the publisher
   // thread (where write() allocates it) after each result
   detail::WarmHeapReserve result_reserve_;
   std::atomic<std::size_t> last_result_bytes_{0};
   std::string host_;
+  std::unique_ptr<detail::GoalStore> store_;  // state_dir; guarded by store_mutex_
+  std::mutex store_mutex_;
+  void StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr);
+  bool AnswerFromStore(const msg::GoalRequest& m);
   std::string worker_executable_;  // process isolation: the program and
   std::string worker_config_yaml_;  // the config each worker validates with
 };
@@ -209,6 +217,12 @@ void ExplorationService::Impl::CreateEndpoints() {
 
 void ExplorationService::Impl::Start() {
   if (running_) return;
+  if (!config_.state_dir.empty() && !store_) {
+    store_ = std::make_unique<detail::GoalStore>(config_.state_dir, config_.service_name);
+    const int n = store_->AbortUnfinished("the service restarted while the goal was queued or running");
+    Log("goal state in " + store_->path() + (n ? ": " + std::to_string(n) + " goal(s) alive at the last stop "
+                                                  "end ABORTED service_restart" : ""));
+  }
   ProbeBackend();
   std::string kinds;
   for (auto k : limits_.supported_kinds) kinds += std::string(kinds.empty() ? "" : ", ") + hal::ObjectKindName(k);
@@ -349,6 +363,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++stats_.goals_rejected;
   };
+  if (AnswerFromStore(m)) return;
   bool duplicate = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -406,6 +421,10 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
   {
     std::lock_guard<std::mutex> slock(stats_mutex_);
     ++stats_.goals_accepted;
+  }
+  if (store_) {  // durable before anyone hears ACCEPTED: never run twice
+    std::lock_guard<std::mutex> slock(store_mutex_);
+    store_->Accepted(rec->id, rec->client_id);
   }
   // ACCEPTED is written before the worker exists: nothing can overtake it
   PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, slot ? "starting" : "queued",
@@ -645,7 +664,8 @@ void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, 
   r.backend = config_.backend;
   r.scene_name = rec->scene_name;
   r.termination = exploration::TerminationReason::kCanceled;
-  WriteResult(rec, r);
+  const std::string cdr = WriteResult(rec, r);
+  StoreEnded(rec, r, cdr);
   PublishStatus(rec, s, code, text);
   rec->result_published = true;
   MarkEnded(rec);
@@ -654,9 +674,8 @@ void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, 
   else ++stats_.goals_aborted;
 }
 
-void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
-  static std::mutex result_mutex;  // result_sample_ is shared by dispatcher and publisher
-  std::lock_guard<std::mutex> lock(result_mutex);
+std::string ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
+  std::lock_guard<std::mutex> lock(result_sample_mutex_);  // dispatcher and publisher share result_sample_
   detail::ToIdl(r, rec->client_id, &result_sample_);
   // Fast DDS 2.9 keeps a copy of the first sample written to a new instance
   // (the instance's key payload): register with the key alone, so the full
@@ -667,6 +686,61 @@ void ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResul
   const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
   if (result_w_->write(&result_sample_, h) != detail::ReturnCode_t::RETCODE_OK) CountFailedWrite("result of goal " + ToString(rec->id));
   last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
+  return store_ ? detail::EncodeResult(result_sample_) : std::string();
+}
+
+void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr) {
+  if (!store_) return;
+  std::lock_guard<std::mutex> lock(store_mutex_);
+  try {
+    store_->Ended(rec->id, r.state, r.code, r.message, result_cdr);
+    store_->Prune(config_.max_retained_goals, config_.result_retention_s);
+  } catch (const std::exception& e) {
+    Log(std::string("goal state store: ") + e.what());
+  }
+}
+
+// a goal id the store knows: it ran (or was alive) before; never run it again
+bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
+  if (!store_) return false;
+  std::optional<detail::GoalStore::Row> row;
+  {
+    std::lock_guard<std::mutex> lock(store_mutex_);
+    row = store_->Find(m.goal_id());
+  }
+  if (!row) return false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (records_.count(m.goal_id())) return false;  // this incarnation's own: the usual rules
+  }
+  const std::string client = m.client_id().to_string();
+  if (row->client_id != client) return false;  // another client's id: rejected as a duplicate below
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = m.goal_id();
+  rec->client_id = client;
+  msg::Result stored;
+  if (!row->result_cdr.empty() && detail::Decode(row->result_cdr, &stored)) {
+    std::lock_guard<std::mutex> lock(result_sample_mutex_);
+    result_sample_ = stored;
+    msg::Result key;
+    key.goal_id(stored.goal_id());
+    key.client_id(stored.client_id());
+    result_w_->write(&result_sample_, result_w_->register_instance(&key));
+  }
+  // a goal passes at most four states in one incarnation: the stored answer
+  // supersedes whatever revision the previous one reached
+  rec->status.revision = 1000;
+  rec->status.state = GoalState::kAccepted;
+  PublishStatus(rec, row->state, row->code, row->message);
+  rec->result_published = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    records_[rec->id] = rec;
+    MarkEnded(rec);
+  }
+  Log("goal " + ToString(rec->id) + " from " + client + " was accepted before a restart: answered " +
+      GoalStateName(row->state) + " (" + ReasonCodeName(row->code) + ") from the state store, not run again");
+  return true;
 }
 
 // under mutex_
@@ -752,7 +826,8 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   NotifyDispatcher();
   result.cloud_chunks = rec->cloud_seq;
   // the result goes out before the end state, so a client seeing the end finds it
-  WriteResult(rec, result);
+  const std::string cdr = WriteResult(rec, result);
+  StoreEnded(rec, result, cdr);
   PublishStatus(rec, result.state, result.code, result.message);
   msg::Progress key;
   key.goal_id(rec->id);

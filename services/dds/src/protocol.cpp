@@ -72,6 +72,7 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kBackendTimeout: return "backend_timeout";
     case ReasonCode::kServiceLost: return "service_lost";
     case ReasonCode::kUnknownGoal: return "unknown_goal";
+    case ReasonCode::kServiceRestart: return "service_restart";
   }
   return "unknown";
 }

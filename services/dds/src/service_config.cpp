@@ -92,6 +92,7 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "backend_start_timeout_s") c.backend_start_timeout_s = v.as<double>();
       else if (key == "worker_executable") c.worker_executable = v.as<std::string>();
       else if (key == "client_lost_policy") c.client_lost_policy = v.as<std::string>();
+      else if (key == "state_dir") c.state_dir = v.as<std::string>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
@@ -130,6 +131,7 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "backend_start_timeout_s" << YAML::Value << c.backend_start_timeout_s;
   out << YAML::Key << "worker_executable" << YAML::Value << c.worker_executable;
   out << YAML::Key << "client_lost_policy" << YAML::Value << c.client_lost_policy;
+  out << YAML::Key << "state_dir" << YAML::Value << c.state_dir;
   out << YAML::EndMap;
   return out.c_str();
 }

@@ -38,6 +38,7 @@ enum class ReasonCode : std::uint8_t {
   kBackendTimeout,  ///< a backend call exceeded the service's deadline (the watchdog)
   kServiceLost,     ///< client side: the service stopped announcing itself while the goal ran
   kUnknownGoal,     ///< a cancel named a goal id the service does not know (REJECTED)
+  kServiceRestart,  ///< the service restarted while the goal was queued or running (never run again)
 };
 const char* ReasonCodeName(ReasonCode c);
 

@@ -56,6 +56,13 @@ struct ServiceConfig {
   /// off): "cancel" (default: queued ones end CANCELED, running ones are
   /// canceled) or "keep" (they run to the end: fire and forget).
   std::string client_lost_policy = "cancel";
+  /// Durable memory of goals (an SQLite file <state_dir>/<service_name>.sqlite):
+  /// every accepted goal id and each goal's final state and result, bounded
+  /// like the retention (max_retained_goals, result_retention_s). A restarted
+  /// service never runs a goal it accepted before; one that was alive when it
+  /// stopped ends ABORTED service_restart. Empty: off (tactex-server defaults
+  /// to $XDG_STATE_HOME/tactex, else ~/.local/state/tactex).
+  std::string state_dir;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };
