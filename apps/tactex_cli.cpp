@@ -310,6 +310,40 @@ int Status(const Common& c, const std::string& goal_id) {
   return 0;
 }
 
+// the outputs of a retained goal (this incarnation's, or kept in the
+// service's state store across a restart), from any client
+int Fetch(const Common& c, const std::string& goal_id, const std::string& out_dir) {
+  dds::GoalId id{};
+  if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
+  if (out_dir.empty()) throw std::invalid_argument("--out is required");
+  dds::ClientConfig cc;
+  cc.domain_id = c.domain;
+  cc.service_name = c.service;
+  cc.qos_profile_file = c.qos;
+  dds::ExplorationClient client(cc);
+  if (!client.WaitForService(10000ms)) {
+    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
+    return 2;
+  }
+  auto result = client.WaitForResult(id, 10000ms);
+  if (!result) {
+    std::cerr << "no result for goal " << goal_id << " (unknown, still running, rejected, or past its retention)\n";
+    return 1;
+  }
+  cli::RunInfo info;
+  info.backend = result->backend;
+  info.scene = result->scene_name;
+  info.service = c.service;
+  info.chunks_received = result->cloud_chunks;
+  info.chunks_complete = true;  // the result carries the whole cloud
+  const auto files = cli::WriteOutputs(out_dir, *result, info);
+  std::cout << goal_id << " " << dds::GoalStateName(result->state) << ": " << result->steps << " steps, "
+            << result->contacts << " contacts\noutputs written to " << std::filesystem::absolute(out_dir).string()
+            << "/\n";
+  for (const auto& f : files) std::cout << "  " << f << "\n";
+  return 0;
+}
+
 int Cancel(const Common& c, const std::string& goal_id, bool all, const std::string& client_id) {
   dds::ExplorationClient client({c.domain, c.service, client_id, c.qos});
   if (!client.WaitForService(5000ms)) {
@@ -392,6 +426,12 @@ int main(int argc, char** argv) {
   cancel->add_flag("--all", all, "every goal of --client");
   cancel->add_option("--client", client_id, "client id (as printed by explore)");
 
+  auto* fetch = app.add_subcommand("fetch", "write the outputs of a retained goal (also after a service restart)");
+  add_common(fetch);
+  std::string fetch_out;
+  fetch->add_option("goal_id", goal_id, "goal UUID")->required();
+  fetch->add_option("--out", fetch_out, "output folder")->required();
+
   auto* list = app.add_subcommand("list", "services on the domain");
   add_common(list);
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
@@ -407,6 +447,7 @@ int main(int argc, char** argv) {
       return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet);
     }
     if (*status) return Status(c, goal_id);
+    if (*fetch) return Fetch(c, goal_id, fetch_out);
     if (*cancel) {
       if (all && client_id.empty()) throw std::invalid_argument("--all needs --client ID");
       if (!all && goal_id.empty()) throw std::invalid_argument("give a goal id or --all --client ID");

@@ -623,7 +623,7 @@ TEST(ShippedBinaries, ARestartedServerNeverRunsAGoalAcceptedBefore) {
   const std::string log = Slurp(dir + "/server.log");
   EXPECT_EQ(log.find(ToString(running) + " from " + client.client_id() + " ACCEPTED"), std::string::npos)
       << "the restarted server ran the old goal again:\n" << log;
-  EXPECT_NE(log.find("was accepted before a restart"), std::string::npos) << log;
+  EXPECT_NE(log.find("1 goal(s) alive at the last stop end ABORTED service_restart"), std::string::npos) << log;
 
   // the finished goal, sent again under the same client id: the stored answer
   ClientConfig again = cc;
@@ -647,6 +647,41 @@ TEST(ShippedBinaries, ARestartedServerNeverRunsAGoalAcceptedBefore) {
   auto end_fresh = client.WaitForEnd(fresh, kWait);
   ASSERT_TRUE(end_fresh.has_value());
   EXPECT_EQ(end_fresh->state, GoalState::kSucceeded);
+  kill(second.pid, SIGTERM);
+  second.Wait();
+}
+
+
+// kill -9 after a goal finished, restart: `tactex fetch` from another client
+// writes the same cloud as the explore that ran it
+TEST(ShippedBinaries, FetchAfterARestartWritesTheSameCloud) {
+  const std::string bin = TACTEX_BINARY_DIR "/apps/";
+  const std::string dir = TACTEX_BINARY_DIR "/reliability_fetch_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::to_string(TestDomain()), name = UniqueName("fetch");
+  const std::vector<std::string> args{"--backend", "stub", "--domain", domain, "--name", name, "--backend-options",
+                                      "{time_scale: 0}"};
+  Child first = StartServer(dir, args);
+  Child c = Spawn({bin + "tactex", "explore", "--domain", domain, "--service", name, "--scene", "sphere_r50_close",
+                   "--steps", "400", "--quiet", "--out", dir + "/explore"},
+                  dir + "/explore.log");
+  ASSERT_EQ(c.Wait(), 0) << Slurp(dir + "/explore.log");
+  const std::string log = Slurp(dir + "/explore.log");
+  const auto g = log.find("goal ");
+  ASSERT_NE(g, std::string::npos);
+  const std::string goal_id = log.substr(g + 5, 36);
+  kill(first.pid, SIGKILL);
+  first.Wait();
+  std::filesystem::rename(dir + "/server.log", dir + "/server1.log");
+  Child second = StartServer(dir, args);
+  Child f = Spawn({bin + "tactex", "fetch", "--domain", domain, "--service", name, goal_id, "--out", dir + "/fetched"},
+                  dir + "/fetch.log");
+  ASSERT_EQ(f.Wait(), 0) << Slurp(dir + "/fetch.log") << Slurp(dir + "/server.log");
+  const std::string a = Slurp(dir + "/explore/cloud.pcd"), b = Slurp(dir + "/fetched/cloud.pcd");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b) << "the fetched cloud differs from the explored one";
+  EXPECT_EQ(Slurp(dir + "/explore/progress.csv"), Slurp(dir + "/fetched/progress.csv"));
   kill(second.pid, SIGTERM);
   second.Wait();
 }

@@ -35,6 +35,7 @@ class ExplorationClient::Impl {
   std::set<GoalId> sent_;
   std::map<GoalId, GoalStatusInfo> status_;
   std::map<GoalId, GoalResult> results_;
+  std::map<GoalId, std::string> result_client_;  // the client id each result was addressed to
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
   bool service_seen_ = false;
   std::set<std::string> seen_services_;  // every service name announced on the domain
@@ -187,9 +188,11 @@ void ExplorationClient::Impl::OnResult(fdds::DataReader* r) {
         foreign_results_.push_back(res.id);
         if (foreign_results_.size() > 32) {
           results_.erase(foreign_results_.front());
+          result_client_.erase(foreign_results_.front());
           foreign_results_.pop_front();
         }
       }
+      result_client_[res.id] = m.client_id().to_string();
       results_[res.id] = std::move(res);
     }
     cv_.notify_all();
@@ -269,7 +272,13 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
     // what we saw of another client's goal with this id is not our answer
     auto it = impl_->status_.find(goal.id);
     if (it != impl_->status_.end() && it->second.client_id != impl_->config_.client_id) impl_->status_.erase(it);
-    impl_->results_.erase(goal.id);
+    // a kept result of this id addressed to another client is not our answer
+    // (one addressed to our client id is: this goal ran before, e.g. before a restart)
+    auto rc = impl_->result_client_.find(goal.id);
+    if (rc != impl_->result_client_.end() && rc->second != impl_->config_.client_id) {
+      impl_->results_.erase(goal.id);
+      impl_->result_client_.erase(rc);
+    }
   }
   std::vector<GoalId> answered;
   {

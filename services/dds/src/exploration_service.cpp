@@ -120,6 +120,7 @@ class ExplorationService::Impl {
   std::mutex store_mutex_;
   void StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr);
   bool AnswerFromStore(const msg::GoalRequest& m);
+  void ServeStored(const detail::GoalStore::Row& row);
   std::string worker_executable_;  // process isolation: the program and
   std::string worker_config_yaml_;  // the config each worker validates with
 };
@@ -227,6 +228,15 @@ void ExplorationService::Impl::Start() {
   std::string kinds;
   for (auto k : limits_.supported_kinds) kinds += std::string(kinds.empty() ? "" : ", ") + hal::ObjectKindName(k);
   CreateEndpoints();
+  if (store_) {  // the goals that ended before the restart are retained again
+    std::vector<detail::GoalStore::Row> rows;
+    {
+      std::lock_guard<std::mutex> lock(store_mutex_);
+      rows = store_->Ended();
+    }
+    for (const auto& row : rows) ServeStored(row);
+    if (!rows.empty()) Log("serving " + std::to_string(rows.size()) + " stored goal result(s) again");
+  }
   stop_dispatch_ = false;
   stop_publish_ = false;
   running_ = true;
@@ -701,6 +711,32 @@ void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult
 }
 
 // a goal id the store knows: it ran (or was alive) before; never run it again
+// publishes a stored goal's final status and result as this incarnation's
+// retained answer (late joiners, `tactex fetch`, a re-delivered request)
+void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row) {
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = row.id;
+  rec->client_id = row.client_id;
+  msg::Result stored;
+  if (!row.result_cdr.empty() && detail::Decode(row.result_cdr, &stored)) {
+    std::lock_guard<std::mutex> lock(result_sample_mutex_);
+    result_sample_ = stored;
+    msg::Result key;
+    key.goal_id(stored.goal_id());
+    key.client_id(stored.client_id());
+    result_w_->write(&result_sample_, result_w_->register_instance(&key));
+  }
+  // a goal passes at most four states in one incarnation: the stored answer
+  // supersedes whatever revision the previous one reached
+  rec->status.revision = 1000;
+  rec->status.state = GoalState::kAccepted;
+  PublishStatus(rec, row.state, row.code, row.message);
+  rec->result_published = true;
+  std::lock_guard<std::mutex> lock(mutex_);
+  records_[rec->id] = rec;
+  MarkEnded(rec);
+}
+
 bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
   if (!store_) return false;
   std::optional<detail::GoalStore::Row> row;
@@ -715,30 +751,8 @@ bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
   }
   const std::string client = m.client_id().to_string();
   if (row->client_id != client) return false;  // another client's id: rejected as a duplicate below
-  auto rec = std::make_shared<GoalRecord>();
-  rec->id = m.goal_id();
-  rec->client_id = client;
-  msg::Result stored;
-  if (!row->result_cdr.empty() && detail::Decode(row->result_cdr, &stored)) {
-    std::lock_guard<std::mutex> lock(result_sample_mutex_);
-    result_sample_ = stored;
-    msg::Result key;
-    key.goal_id(stored.goal_id());
-    key.client_id(stored.client_id());
-    result_w_->write(&result_sample_, result_w_->register_instance(&key));
-  }
-  // a goal passes at most four states in one incarnation: the stored answer
-  // supersedes whatever revision the previous one reached
-  rec->status.revision = 1000;
-  rec->status.state = GoalState::kAccepted;
-  PublishStatus(rec, row->state, row->code, row->message);
-  rec->result_published = true;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    records_[rec->id] = rec;
-    MarkEnded(rec);
-  }
-  Log("goal " + ToString(rec->id) + " from " + client + " was accepted before a restart: answered " +
+  ServeStored(*row);
+  Log("goal " + ToString(row->id) + " from " + client + " was accepted before a restart: answered " +
       GoalStateName(row->state) + " (" + ReasonCodeName(row->code) + ") from the state store, not run again");
   return true;
 }

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
@@ -98,19 +99,40 @@ int GoalStore::AbortUnfinished(const std::string& why) {
   return sqlite3_changes(db_);
 }
 
+namespace {
+// columns: client_id, state, code, message, result
+GoalStore::Row ReadRow(sqlite3_stmt* st, const GoalId& id) {
+  GoalStore::Row r;
+  r.id = id;
+  r.client_id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  r.state = static_cast<GoalState>(sqlite3_column_int(st, 1));
+  r.code = static_cast<ReasonCode>(sqlite3_column_int(st, 2));
+  r.message = reinterpret_cast<const char*>(sqlite3_column_text(st, 3));
+  if (const void* b = sqlite3_column_blob(st, 4))
+    r.result_cdr.assign(static_cast<const char*>(b), static_cast<std::size_t>(sqlite3_column_bytes(st, 4)));
+  return r;
+}
+}  // namespace
+
 std::optional<GoalStore::Row> GoalStore::Find(const GoalId& id) {
   Stmt s(db_, "SELECT client_id, state, code, message, result FROM goals WHERE goal_id = ?");
   s.Blob(1, id.data(), static_cast<int>(id.size()));
   if (!s.Step()) return std::nullopt;
-  Row r;
-  r.id = id;
-  r.client_id = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
-  r.state = static_cast<GoalState>(sqlite3_column_int(s.get(), 1));
-  r.code = static_cast<ReasonCode>(sqlite3_column_int(s.get(), 2));
-  r.message = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 3));
-  if (const void* b = sqlite3_column_blob(s.get(), 4))
-    r.result_cdr.assign(static_cast<const char*>(b), static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 4)));
-  return r;
+  return ReadRow(s.get(), id);
+}
+
+std::vector<GoalStore::Row> GoalStore::Ended() {
+  Stmt s(db_, "SELECT client_id, state, code, message, result, goal_id FROM goals WHERE ended_at IS NOT NULL "
+              "ORDER BY ended_at");
+  std::vector<Row> rows;
+  while (s.Step()) {
+    GoalId id{};
+    if (sqlite3_column_bytes(s.get(), 5) != static_cast<int>(id.size())) continue;
+    const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.get(), 5));
+    std::copy(b, b + id.size(), id.begin());
+    rows.push_back(ReadRow(s.get(), id));
+  }
+  return rows;
 }
 
 void GoalStore::Accepted(const GoalId& id, const std::string& client_id) {

@@ -8,6 +8,7 @@
 // calls it under its own mutex.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tactex/dds/protocol.hpp"
 
@@ -38,6 +39,8 @@ class GoalStore {
   /// kill -9) end ABORTED service_restart; returns how many.
   int AbortUnfinished(const std::string& why);
   std::optional<Row> Find(const GoalId& id);
+  /// Every ended goal, oldest end first (what a restarted service serves again).
+  std::vector<Row> Ended();
   void Accepted(const GoalId& id, const std::string& client_id);
   void Ended(const GoalId& id, GoalState state, ReasonCode code, const std::string& message,
              const std::string& result_cdr);
