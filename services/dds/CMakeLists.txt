@@ -13,6 +13,7 @@ add_library(tactex_dds SHARED
   src/worker_pipe.cpp
   src/goal_store.cpp
   src/exploration_service.cpp
+  src/exploration_service_publish.cpp
   src/exploration_client.cpp
   src/warm_heap_reserve.cpp
 )

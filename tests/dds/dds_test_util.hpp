@@ -71,6 +71,20 @@ inline GoalSpec SphereGoal(int steps) {
   return g;
 }
 
+// bit for bit: the same contacts in the same order
+inline ::testing::AssertionResult SameCloud(const std::vector<exploration::ContactPoint>& a,
+                                     const std::vector<exploration::ContactPoint>& b) {
+  if (a.size() != b.size())
+    return ::testing::AssertionFailure() << a.size() << " contacts against " << b.size();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].p_W != b[i].p_W || a[i].pad != b[i].pad || a[i].step != b[i].step)
+      return ::testing::AssertionFailure() << "contact " << i << " differs: (" << a[i].p_W.transpose() << ") pad "
+                                           << a[i].pad << " step " << a[i].step << " against (" << b[i].p_W.transpose()
+                                           << ") pad " << b[i].pad << " step " << b[i].step;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 /// Everything one client saw of its goals, in arrival order.
 struct Recorder {
   std::mutex m;

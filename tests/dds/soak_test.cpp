@@ -2,29 +2,12 @@
 // tactex-server process, each in its own worker process. Every goal gets a
 // final state and a result, and the server's resident memory after the last
 // goal stays within 20 MB of what it was after the first 100.
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <deque>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
-#include "dds_test_util.hpp"
-
-extern char** environ;
+#include "process_util.hpp"
 
 namespace tactex::dds::test {
 namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // resident set of a process [MB], from /proc
 double RssMb(pid_t pid) {

@@ -103,11 +103,11 @@ namespace {
 // columns: client_id, state, code, message, result
 GoalStore::Row ReadRow(sqlite3_stmt* st, const GoalId& id) {
   GoalStore::Row r;
-  r.id = id;
-  r.client_id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  r.state = static_cast<GoalState>(sqlite3_column_int(st, 1));
-  r.code = static_cast<ReasonCode>(sqlite3_column_int(st, 2));
-  r.message = reinterpret_cast<const char*>(sqlite3_column_text(st, 3));
+  r.status.id = id;
+  r.status.client_id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  r.status.state = static_cast<GoalState>(sqlite3_column_int(st, 1));
+  r.status.code = static_cast<ReasonCode>(sqlite3_column_int(st, 2));
+  r.status.message = reinterpret_cast<const char*>(sqlite3_column_text(st, 3));
   if (const void* b = sqlite3_column_blob(st, 4))
     r.result_cdr.assign(static_cast<const char*>(b), static_cast<std::size_t>(sqlite3_column_bytes(st, 4)));
   return r;

@@ -19,11 +19,7 @@ namespace tactex::dds::detail {
 class GoalStore {
  public:
   struct Row {
-    GoalId id{};
-    std::string client_id;
-    GoalState state = GoalState::kAccepted;
-    ReasonCode code = ReasonCode::kNone;
-    std::string message;
+    GoalStatusInfo status;   ///< id, client id, state, code, message (no revision)
     std::string result_cdr;  ///< msg::Result CDR, empty when none was kept
   };
 

@@ -1,0 +1,241 @@
+// The goal server's publisher side: statuses, cloud chunks, events and
+// results on the wire, the end of each goal, and the goal state store.
+#include "exploration_service_impl.hpp"
+
+namespace tactex::dds {
+
+void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code,
+                                             const std::string& text, int queue_pos) {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  GoalStatusInfo& st = rec->status;
+  // never after an end state, never backwards (ACCEPTED < EXECUTING < CANCELING)
+  if (st.revision > 0 && IsTerminal(st.state)) return;
+  if (st.revision > 0 && !IsTerminal(s) && static_cast<int>(s) <= static_cast<int>(st.state)) return;
+  st.id = rec->id;
+  st.client_id = rec->client_id;
+  st.state = s;
+  st.code = code;
+  st.message = text;
+  st.queue_position = queue_pos;
+  st.backend = config_.backend;
+  ++st.revision;
+  msg::GoalStatus m = detail::ToIdl(st);
+  if (!status_w_->write(&m)) CountFailedWrite("status of goal " + ToString(rec->id));
+}
+
+void ExplorationService::Impl::CountFailedWrite(const std::string& what) {
+  Log("DataWriter refused the " + what);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  ++stats_.failed_writes;
+}
+
+void ExplorationService::Impl::PublishReject(const GoalId& id, const std::string& client, ReasonCode code,
+                                             const std::string& text) {
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = id;
+  rec->client_id = client;
+  PublishStatus(rec, GoalState::kRejected, code, text);
+  std::lock_guard<std::mutex> lock(mutex_);
+  MarkEnded(rec);
+}
+
+// under mutex_: a goal that never ran (canceled while queued, shutdown)
+void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& text) {
+  GoalResult r;
+  r.id = rec->id;
+  r.state = s;
+  r.code = code;
+  r.message = text;
+  r.backend = config_.backend;
+  r.scene_name = rec->scene_name;
+  r.termination = exploration::TerminationReason::kCanceled;
+  const std::string cdr = WriteResult(rec, r);
+  StoreEnded(rec, r, cdr);
+  PublishStatus(rec, s, code, text);
+  rec->result_published = true;
+  MarkEnded(rec);
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  if (s == GoalState::kCanceled) ++stats_.goals_canceled;
+  else ++stats_.goals_aborted;
+}
+
+std::string ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
+  std::lock_guard<std::mutex> lock(result_sample_mutex_);  // dispatcher and publisher share result_sample_
+  detail::ToIdl(r, rec->client_id, &result_sample_);
+  // Fast DDS 2.9 keeps a copy of the first sample written to a new instance
+  // (the instance's key payload): register with the key alone, so the full
+  // cloud (3.6 MB for 10^5 points) is not copied a second time.
+  msg::Result key;
+  key.goal_id(result_sample_.goal_id());
+  key.client_id(result_sample_.client_id());
+  const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
+  if (result_w_->write(&result_sample_, h) != detail::ReturnCode_t::RETCODE_OK) CountFailedWrite("result of goal " + ToString(rec->id));
+  last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
+  return store_ ? detail::EncodeResult(result_sample_) : std::string();
+}
+
+void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr) {
+  if (!store_) return;
+  std::lock_guard<std::mutex> lock(store_mutex_);
+  try {
+    store_->Ended(rec->id, r.state, r.code, r.message, result_cdr);
+    store_->Prune(config_.max_retained_goals, config_.result_retention_s);
+  } catch (const std::exception& e) {
+    Log(std::string("goal state store: ") + e.what());
+  }
+}
+
+// a goal id the store knows: it ran (or was alive) before; never run it again
+// publishes a stored goal's final status and result as this incarnation's
+// retained answer (late joiners, `tactex fetch`, a re-delivered request)
+void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row) {
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = row.status.id;
+  rec->client_id = row.status.client_id;
+  msg::Result stored;
+  if (!row.result_cdr.empty() && detail::Decode(row.result_cdr, &stored)) {
+    std::lock_guard<std::mutex> lock(result_sample_mutex_);
+    result_sample_ = stored;
+    msg::Result key;
+    key.goal_id(stored.goal_id());
+    key.client_id(stored.client_id());
+    result_w_->write(&result_sample_, result_w_->register_instance(&key));
+  }
+  // a goal passes at most four states in one incarnation: the stored answer
+  // supersedes whatever revision the previous one reached
+  rec->status.revision = 1000;
+  rec->status.state = GoalState::kAccepted;
+  PublishStatus(rec, row.status.state, row.status.code, row.status.message);
+  rec->result_published = true;
+  std::lock_guard<std::mutex> lock(mutex_);
+  records_[rec->id] = rec;
+  MarkEnded(rec);
+}
+
+bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
+  if (!store_) return false;
+  std::optional<detail::GoalStore::Row> row;
+  {
+    std::lock_guard<std::mutex> lock(store_mutex_);
+    row = store_->Find(m.goal_id());
+  }
+  if (!row) return false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (records_.count(m.goal_id())) return false;  // this incarnation's own: the usual rules
+  }
+  const std::string client = m.client_id().to_string();
+  if (row->status.client_id != client) return false;  // another client's id: rejected as a duplicate below
+  ServeStored(*row);
+  Log("goal " + ToString(row->status.id) + " from " + client + " was accepted before a restart: answered " +
+      GoalStateName(row->status.state) + " (" + ReasonCodeName(row->status.code) +
+      ") from the state store, not run again");
+  return true;
+}
+
+// under mutex_
+void ExplorationService::Impl::MarkEnded(const RecordPtr& rec) {
+  rec->ended = true;
+  rec->ended_at = Clock::now();
+  ended_.push_back(rec);
+}
+
+void ExplorationService::Impl::PublishLoop() {
+  result_reserve_.Refill();
+  while (true) {
+    WaitForPublishWork();
+    const bool stop = stop_publish_.load();
+    std::vector<RecordPtr> active;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active = active_;
+    }
+    bool any_finished = false;
+    for (auto& rec : active) any_finished |= Drain(rec);
+    if (any_finished) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_.erase(std::remove_if(active_.begin(), active_.end(), [](const RecordPtr& r) { return r->result_published; }),
+                    active_.end());
+    }
+    if (any_finished) {
+      NotifyDispatcher();
+      // after the results and end states went out: ready for the next result
+      result_reserve_.Refill(last_result_bytes_.load());
+    }
+    if (stop) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (active_.empty()) break;
+    }
+  }
+}
+
+// drains one goal's outbox into the writers; true when its result went out
+bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
+  detail::GoalOutbox& box = *rec->box;
+  bool executing = false, done = false;
+  std::vector<exploration::ContactPoint> cloud;
+  std::deque<exploration::ReconfigurationEvent> events;
+  GoalResult result;
+  {
+    std::lock_guard<std::mutex> lock(box.mutex);
+    executing = box.executing && !rec->executing_published;
+    cloud.swap(box.cloud);
+    events.swap(box.events);
+    if (box.done) {
+      done = true;
+      result = std::move(box.result);
+    }
+  }
+  if (executing) {
+    rec->executing_published = true;
+    PublishStatus(rec, GoalState::kExecuting, ReasonCode::kNone, "exploring");
+  }
+  constexpr std::size_t kChunk = 4096;
+  for (std::size_t i = 0; i < cloud.size(); i += kChunk) {
+    msg::CloudChunk c;
+    c.goal_id(rec->id);
+    c.seq(rec->cloud_seq++);
+    c.first_index(rec->cloud_index);
+    const std::size_t n = std::min(kChunk, cloud.size() - i);
+    c.points().reserve(n);
+    for (std::size_t j = i; j < i + n; ++j) c.points().push_back(detail::ToIdl(cloud[j]));
+    rec->cloud_index += static_cast<std::uint32_t>(n);
+    cloud_w_->write(&c);
+  }
+  for (const auto& e : events) {
+    msg::ReconfigurationEvent m = detail::ToIdl(rec->id, rec->event_seq++, e);
+    event_w_->write(&m);
+  }
+  if (!done) return false;
+  {
+    // the slot is free before the end state goes out: a client that saw its
+    // goal end and sends the next one finds room (the thread is joined later)
+    std::lock_guard<std::mutex> lock(mutex_);
+    --running_goals_;
+  }
+  NotifyDispatcher();
+  result.cloud_chunks = rec->cloud_seq;
+  // the result goes out before the end state, so a client seeing the end finds it
+  const std::string cdr = WriteResult(rec, result);
+  StoreEnded(rec, result, cdr);
+  PublishStatus(rec, result.state, result.code, result.message);
+  msg::Progress key;
+  key.goal_id(rec->id);
+  progress_w_->unregister_instance(&key, fdds::HANDLE_NIL);
+  Log("goal " + ToString(rec->id) + " " + GoalStateName(result.state) + ": " + result.message + ", " +
+      std::to_string(result.steps) + " steps, " + std::to_string(result.contacts) + " contacts, " +
+      std::to_string(result.cloud_chunks) + " chunks, " + std::to_string(result.wall_time_s) + " s");
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    if (result.state == GoalState::kSucceeded) ++stats_.goals_succeeded;
+    else if (result.state == GoalState::kCanceled) ++stats_.goals_canceled;
+    else ++stats_.goals_aborted;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  rec->result_published = true;
+  MarkEnded(rec);
+  return true;
+}
+
+
+}  // namespace tactex::dds
