@@ -3,6 +3,7 @@
 //   tactex status GOAL_ID | cancel (GOAL_ID | --all --client ID) | list | scenes
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <map>
@@ -34,6 +35,7 @@ void OnSignal(int) {
 struct Common {
   int domain = 0;
   std::string service = "tactex";
+  std::string instance;  ///< explore: the instance of the service; empty = the least loaded
   std::string qos;
 };
 
@@ -108,9 +110,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   Common conn = c;
   std::unique_ptr<dds::ExplorationService> service;
   if (local) {
-    // an in-process service: its DDS traffic stays on this host (UDP on
-    // 127.0.0.1 and shared memory); TACTEX_DDS_LOCALHOST=0 overrides
-    setenv("TACTEX_DDS_LOCALHOST", "1", 0);
+    // an in-process service on a transport private to this process: not
+    // discoverable from any other (docs/ARCHITECTURE.md)
+    setenv("TACTEX_DDS_TRANSPORT", "private", 1);
     dds::ServiceConfig cfg;
     if (!ls.config_file.empty()) cfg = dds::LoadServiceConfig(ls.config_file);
     cfg.backend = ls.backend;
@@ -156,9 +158,17 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   cc.domain_id = conn.domain;
   cc.service_name = conn.service;
   cc.qos_profile_file = conn.qos;
+  if (!local) cc.instance = conn.instance;
   dds::ExplorationClient client(cc, cb);
   if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
     const auto seen = client.SeenServices();
+    if (!cc.instance.empty() && std::find(seen.begin(), seen.end(), conn.service) != seen.end()) {
+      std::cerr << "no instance '" << cc.instance << "' of service '" << conn.service << "' on domain " << conn.domain
+                << " (instances seen:";
+      for (const auto& d : client.Instances()) std::cerr << " " << d.instance;
+      std::cerr << ")\n";
+      return 2;
+    }
     std::cerr << "no service '" << conn.service << "' on domain " << conn.domain << " (";
     if (seen.empty()) std::cerr << "no service answered at all";
     for (std::size_t i = 0; i < seen.size(); ++i) std::cerr << (i ? ", " : "services seen: ") << seen[i];
@@ -166,8 +176,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     return 2;
   }
   client.SendGoal(goal);
-  std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' (client " << client.client_id()
-            << ")\n";
+  std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' instance " << client.InstanceOf(id)
+            << " (client " << client.client_id() << ")\n";
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -254,6 +264,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   info.backend = result->backend;
   info.scene = goal.scene_name;
   info.service = conn.service;
+  info.instance = client.InstanceOf(id);
   info.local = local;
   info.strategy = exploration::StrategyName(strat);
   info.object = goal.object;
@@ -284,29 +295,26 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   return end.state == dds::GoalState::kSucceeded ? 0 : (end.state == dds::GoalState::kCanceled ? 4 : 3);
 }
 
+// a goal's state at the instance that knows it (any client's goal: the
+// service replies to the asking client; no other client's payload comes)
 int Status(const Common& c, const std::string& goal_id) {
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   dds::ExplorationClient client({c.domain, c.service, "", c.qos});
-  if (!client.WaitForService(5000ms)) std::cerr << "warning: service '" << c.service << "' not seen\n";
-  auto st = client.GetStatus(id, 3000ms);
-  // a late joiner receives the goal's kept states oldest first: let the rest
-  // of that history arrive before answering with a non-final state
-  if (st && !dds::IsTerminal(st->state)) {
-    std::this_thread::sleep_for(300ms);
-    st = client.GetStatus(id, 0ms);
+  if (!client.WaitForService(5000ms)) {
+    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
+    return 2;
   }
-  if (!st) {
-    std::cout << "unknown goal " << goal_id << " (never seen, or past its retention time)\n";
+  auto st = client.Command(id, dds::CommandKind::kStatus, 5000ms);
+  if (!st || st->code == dds::ReasonCode::kUnknownGoal) {
+    std::cout << "unknown goal " << goal_id << " (no instance of '" << c.service
+              << "' knows it: never sent, or past its retention)\n";
     return 1;
   }
   std::cout << dds::ToString(id) << " " << dds::GoalStateName(st->state);
   if (st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << ")";
-  std::cout << ": " << st->message << " [backend " << st->backend << ", client " << st->client_id << "]\n";
-  if (dds::IsTerminal(st->state) && st->state != dds::GoalState::kRejected)
-    if (auto r = client.WaitForResult(id, 5000ms))
-      std::cout << "result: " << r->steps << " steps, " << r->contacts << " contacts, " << r->cloud.size()
-                << " cloud points\n";
+  std::cout << ": " << st->message << " [backend " << st->backend << ", instance " << st->instance << ", client "
+            << st->owner << "]\n";
   return 0;
 }
 
@@ -325,21 +333,33 @@ int Fetch(const Common& c, const std::string& goal_id, const std::string& out_di
     std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
     return 2;
   }
+  auto st = client.Command(id, dds::CommandKind::kFetch, 10000ms);
+  if (!st || st->code == dds::ReasonCode::kUnknownGoal) {
+    std::cerr << "unknown goal " << goal_id << " (no instance of '" << c.service << "' knows it)\n";
+    return 1;
+  }
+  if (!dds::IsTerminal(st->state) || st->state == dds::GoalState::kRejected) {
+    std::cerr << "goal " << goal_id << " is " << dds::GoalStateName(st->state) << ": no result to fetch\n";
+    return 1;
+  }
   auto result = client.WaitForResult(id, 10000ms);
   if (!result) {
-    std::cerr << "no result for goal " << goal_id << " (unknown, still running, rejected, or past its retention)\n";
+    std::cerr << "no result for goal " << goal_id << " (" << dds::GoalStateName(st->state) << ", no result kept)\n";
     return 1;
   }
   cli::RunInfo info;
   info.backend = result->backend;
   info.scene = result->scene_name;
   info.service = c.service;
+  info.instance = st->instance;
   info.chunks_received = result->cloud_chunks;
   info.chunks_complete = true;  // the result carries the whole cloud
+  info.partial = st->code == dds::ReasonCode::kServiceRestart;
   const auto files = cli::WriteOutputs(out_dir, *result, info);
-  std::cout << goal_id << " " << dds::GoalStateName(result->state) << ": " << result->steps << " steps, "
-            << result->contacts << " contacts\noutputs written to " << std::filesystem::absolute(out_dir).string()
-            << "/\n";
+  std::cout << goal_id << " " << dds::GoalStateName(result->state);
+  if (result->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(result->code) << ")";
+  std::cout << ": " << result->steps << " steps, " << result->contacts << " contacts\noutputs written to "
+            << std::filesystem::absolute(out_dir).string() << "/\n";
   for (const auto& f : files) std::cout << "  " << f << "\n";
   return 0;
 }
@@ -356,8 +376,7 @@ int Cancel(const Common& c, const std::string& goal_id, bool all, const std::str
   } else {
     dds::GoalId id{};
     if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
-    client.Cancel(id);
-    auto st = client.WaitForEnd(id, 10000ms);
+    auto st = client.Command(id, dds::CommandKind::kCancel, 10000ms);
     std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer");
     if (st && st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << "): " << st->message;
     std::cout << "\n";
@@ -387,7 +406,8 @@ int main(int argc, char** argv) {
   int steps = 0;
   double timeout_s = 3600;
   std::vector<std::string> params;
-  explore->add_flag("--local", ls.enabled, "run a service in this process");
+  explore->add_flag("--local", ls.enabled, "run a service in this process (private to it: not on the network)");
+  explore->add_option("--instance", c.instance, "the service instance to run on (tactex list); default the least loaded");
   explore->add_option("--backend", ls.backend, "backend of the --local service (sim, stub)");
   explore->add_option("--config", ls.config_file, "service config of the --local service")->check(CLI::ExistingFile);
   explore->add_option("--backend-options", ls.backend_options,
@@ -455,9 +475,9 @@ int main(int argc, char** argv) {
     }
     if (*list) {
       for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos))
-        std::cout << s.name << "  backend " << s.backend << "  host " << s.host << " pid " << s.pid << "  running "
-                  << s.running << "/" << s.max_concurrent_goals << "  queued " << s.queued << "/" << s.max_queued_goals
-                  << "\n";
+        std::cout << s.name << "  instance " << s.instance << "  backend " << s.backend << "  host " << s.host
+                  << " pid " << s.pid << "  running " << s.running << "/" << s.max_concurrent_goals << "  queued "
+                  << s.queued << "/" << s.max_queued_goals << "\n";
       return 0;
     }
     if (*scenes) {

@@ -24,6 +24,7 @@ dds::GoalSpec MakeGoal(const ObjectArgs& args);
 /// The counters of a run, for report.json.
 struct RunInfo {
   std::string backend, scene, service;
+  std::string instance;  ///< the service instance that ran (or kept) the goal
   std::string strategy = "field";
   bool local = false;
   std::optional<hal::ObjectSpec> object;  ///< the scene object, for plots

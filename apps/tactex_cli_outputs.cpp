@@ -76,6 +76,7 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["backend"] = r.backend.empty() ? info.backend : r.backend;
   j["scene"] = r.scene_name.empty() ? info.scene : r.scene_name;
   j["service"] = info.service;
+  j["instance"] = info.instance;
   j["local"] = info.local;
   j["strategy"] = info.strategy;
   if (info.object) j["object"] = ObjectJson(*info.object);

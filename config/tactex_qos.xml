@@ -60,7 +60,8 @@
       </rtps>
     </participant>
 
-    <!-- goal requests: reliable and durable, so a goal written the moment a
+    <!-- goal requests (keyed by goal id: a client unregisters an answered
+         one): reliable and durable, so a goal written the moment a
          client discovers the service reaches the service's reader even if the
          endpoints match later; lifespan keeps a restarted service from
          re-running stale goals. -->
@@ -86,9 +87,9 @@
       </qos>
     </data_reader>
 
-    <data_writer profile_name="cancel_writer">
+    <data_writer profile_name="command_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -97,9 +98,9 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
-    <data_reader profile_name="cancel_reader">
+    <data_reader profile_name="command_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -108,14 +109,20 @@
       </qos>
     </data_reader>
 
-    <!-- status: one instance per goal, its states kept for late joiners.
-         Depth 4 = every state one goal can pass (ACCEPTED, EXECUTING, CANCELING,
-         the end), so a live client sees each transition even when two are
-         written back to back (depth 1 let CANCELED replace an undelivered
-         CANCELING). KEEP_LAST never blocks write(). max_instances from config. -->
+    <!-- The goal topics (status, progress, cloud, events, result) are
+         keyless: one KEEP_LAST history per writer, which never blocks
+         write() and never needs an instance registered or unregistered
+         (Fast DDS 2.9.1 stopped delivering to other processes once retained
+         instances were unregistered: docs/RELIABILITY.md). Each client reads
+         them through a content filter on client_id (the writer filters).
+         A depth is how far a reader may fall behind before it misses
+         samples. Late joiners ask for a goal with a command (fetch, status)
+         instead of reading the history. -->
+    <!-- status: every state change of every goal, and the commands' replies;
+         4096 = 1000 goals' four states in flight to a stalled reader -->
     <data_writer profile_name="status_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -125,7 +132,7 @@
     </data_writer>
     <data_reader profile_name="status_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -158,7 +165,7 @@
     </data_writer>
     <data_reader profile_name="progress_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -172,7 +179,7 @@
          the sequence numbers and has the full cloud in the result. -->
     <data_writer profile_name="cloud_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>512</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -184,7 +191,7 @@
     </data_writer>
     <data_reader profile_name="cloud_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>512</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>2048</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -196,7 +203,7 @@
 
     <data_writer profile_name="event_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -206,7 +213,7 @@
     </data_writer>
     <data_reader profile_name="event_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -215,12 +222,13 @@
       </qos>
     </data_reader>
 
-    <!-- results: one keyed sample per goal with the full cloud, kept for
-         late joiners until the retention time ends (max_instances from
-         config). Large samples: asynchronous, dynamic payloads. -->
+    <!-- results: one sample per goal with the full cloud (up to 3.6 MB for
+         10^5 points). Large samples: asynchronous, dynamic payloads; 64 in
+         the history bound the memory while readers acknowledge them.
+         Retained results live in the service's store (`tactex fetch`). -->
     <data_writer profile_name="result_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -232,7 +240,7 @@
     </data_writer>
     <data_reader profile_name="result_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

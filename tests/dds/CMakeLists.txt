@@ -18,14 +18,18 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
   tactex_add_test(tactex_dds_shipped_binaries_test
     SOURCES shipped_binaries_test.cpp
     LIBS tactex::dds tactex::scenes TIMEOUT 900 LABELS reliability)
+  # the protocol's promises: a pool, load, privacy, partial clouds, --local
+  tactex_add_test(tactex_dds_pool_test
+    SOURCES pool_test.cpp
+    LIBS tactex::dds tactex::scenes TIMEOUT 900 LABELS reliability)
   tactex_add_test(tactex_dds_soak_test
     SOURCES soak_test.cpp
     LIBS tactex::dds tactex::scenes TIMEOUT 1200 LABELS reliability-soak)
-  foreach(t tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_soak_test)
+  foreach(t tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test)
     add_dependencies(${t} tactex-server tactex)
   endforeach()
   foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_reliability_test
-            tactex_dds_shipped_binaries_test tactex_dds_soak_test)
+            tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test)
     foreach(p tactex_backend_stub tactex_backend_sim tactex-goal-worker)
       if(TARGET ${p})
         add_dependencies(${t} ${p})

@@ -153,7 +153,7 @@ TEST(Protocol, CancelAllOfClient) {
   }
 }
 
-TEST(Protocol, LateJoinerGetsFinalStatusAndResultTwice) {
+TEST(Protocol, LateJoinerFetchesTheFinalStatusAndResultTwice) {
   ServiceConfig cfg = MakeConfig("stub");
   ExplorationService service(cfg);
   service.Start();
@@ -167,16 +167,18 @@ TEST(Protocol, LateJoinerGetsFinalStatusAndResultTwice) {
     ASSERT_TRUE(res);
     points = res->cloud.size();
   }
-  for (int i = 0; i < 2; ++i) {  // the result can be read more than once
+  for (int i = 0; i < 2; ++i) {  // the result can be fetched more than once
     ExplorationClient late(ClientFor(cfg));
     ASSERT_TRUE(late.WaitForService(kWait));
-    // the kept history delivers the goal's earlier states first: a late
-    // GetStatus can answer ACCEPTED (seen once in a CI run); the final state
-    // is WaitForEnd's
-    auto st = late.WaitForEnd(id, kWait);
+    // another client's goal reaches a late joiner only when it asks
+    EXPECT_FALSE(late.WaitForResult(id, std::chrono::milliseconds(300)));
+    auto st = late.Command(id, CommandKind::kStatus, kWait);
     ASSERT_TRUE(st);
     EXPECT_EQ(st->state, GoalState::kSucceeded);
-    auto res = late.WaitForResult(id, kWait);
+    EXPECT_TRUE(st->reply);
+    EXPECT_EQ(st->client_id, late.client_id()) << "a reply is addressed to the asking client";
+    EXPECT_NE(st->owner, late.client_id());
+    auto res = late.Fetch(id, kWait);
     ASSERT_TRUE(res);
     EXPECT_EQ(res->cloud.size(), points);
   }
@@ -323,7 +325,10 @@ TEST(Protocol, ResultsExpireAfterTheRetentionTime) {
   std::this_thread::sleep_for(std::chrono::milliseconds(3000));
   ExplorationClient late(ClientFor(cfg));
   ASSERT_TRUE(late.WaitForService(kWait));
-  EXPECT_FALSE(late.GetStatus(id, std::chrono::milliseconds(2000))) << "status outlived its retention time";
+  auto st = late.Command(id, CommandKind::kStatus, kWait);
+  ASSERT_TRUE(st) << "every instance answers a status query";
+  EXPECT_EQ(st->code, ReasonCode::kUnknownGoal) << "status outlived its retention time";
+  EXPECT_FALSE(late.Fetch(id, kWait));
 }
 
 }  // namespace

@@ -205,8 +205,7 @@ TEST(Robustness, EveryRequestIsAnsweredAndNothingIsTruncated) {
 
   // a cancel of a goal id the service never saw
   const GoalId unknown = NewGoalId();
-  client.Cancel(unknown);
-  auto st = client.WaitForEnd(unknown, 10s);
+  auto st = client.Command(unknown, CommandKind::kCancel, 10s);
   ASSERT_TRUE(st.has_value()) << "the cancel got no answer";
   EXPECT_EQ(st->state, GoalState::kRejected);
   EXPECT_EQ(st->code, ReasonCode::kUnknownGoal) << st->message;

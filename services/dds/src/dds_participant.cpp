@@ -1,11 +1,22 @@
 #include "dds_participant.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 namespace tactex::dds::detail {
 
@@ -49,22 +60,142 @@ class Participant::LossListener final : public fdds::DomainParticipantListener {
   std::function<void(const ParticipantId&)> fn_;
 };
 
+namespace {
+
+// The addressee filter of the goal topics (GoalStatus, Progress, CloudChunk,
+// ReconfigurationEvent, Result): a sample passes when its client_id equals
+// the reader's parameter. Every one of these types starts with goal_id
+// (octet[16]) and client_id (string), so client_id's CDR is at a fixed
+// place: after the 4-byte encapsulation and the 16 octets, a 4-byte length
+// (including the NUL) then the characters. Stateless, so the writers may
+// evaluate it from any thread (Fast DDS 2.9's DDS-SQL filter keeps one
+// DynamicData per filter and crashed the service when two threads wrote).
+class AddresseeFilter final : public fdds::IContentFilter {
+ public:
+  explicit AddresseeFilter(std::string value) : value_(std::move(value)) {}
+  void Set(std::string value) { value_ = std::move(value); }
+  bool evaluate(const SerializedPayload& p, const FilterSampleInfo&, const GUID_t&) const override {
+    constexpr std::uint32_t kAt = 4 + 16;
+    if (!p.data || p.length < kAt + 4) return false;
+    const bool little = p.data[1] & 1;  // CDR_LE / PL_CDR_LE
+    const std::uint8_t* l = p.data + kAt;
+    const std::uint32_t len = little ? (l[0] | l[1] << 8 | l[2] << 16 | std::uint32_t(l[3]) << 24)
+                                     : (std::uint32_t(l[0]) << 24 | l[1] << 16 | l[2] << 8 | l[3]);
+    if (len != value_.size() + 1 || p.length < kAt + 4 + len) return false;
+    return std::memcmp(l + 4, value_.data(), value_.size()) == 0;
+  }
+
+ private:
+  std::string value_;
+};
+
+class AddresseeFilterFactory final : public fdds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char* type_name, const fdds::TopicDataType*,
+                                     const char* expression, const ParameterSeq& params,
+                                     fdds::IContentFilter*& filter) override {
+    static const std::set<std::string> kTypes{"tactex::msg::GoalStatus", "tactex::msg::Progress",
+                                              "tactex::msg::CloudChunk", "tactex::msg::ReconfigurationEvent",
+                                              "tactex::msg::Result"};
+    if (!kTypes.count(type_name) || params.length() != 1) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    // an update of the parameter alone comes with a null expression: keep the filter, new value
+    if (expression && std::string(expression) != kAddresseeExpression) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    const std::string value = params[0] ? params[0] : "";
+    if (filter) static_cast<AddresseeFilter*>(filter)->Set(value);  // an update (never made by tactex itself)
+    else filter = new AddresseeFilter(value);
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
+    delete filter;
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+
+AddresseeFilterFactory& AddresseeFactory() {
+  static AddresseeFilterFactory* f = new AddresseeFilterFactory();  // outlives every participant
+  return *f;
+}
+
+// TACTEX_DDS_TRANSPORT=private (`tactex explore --local`): the participants
+// of this process find each other and nobody else. UDP on 127.0.0.1 only, no
+// multicast, no shared memory; each participant listens for discovery on a
+// port of a set this process reserved (free ephemeral ports) and announces
+// itself to the others of the set only, never to the domain's well-known
+// ports; data between them goes intra-process.
+constexpr int kPrivateSlots = 8;
+std::vector<std::uint32_t> PrivatePorts() {
+  static std::vector<std::uint32_t> ports = [] {
+    std::vector<int> fds;
+    std::vector<std::uint32_t> out;
+    for (int i = 0; i < 2 * kPrivateSlots; ++i) {
+      const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      socklen_t len = sizeof a;
+      if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+          ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+        throw std::runtime_error("private DDS transport: cannot reserve a UDP port on 127.0.0.1");
+      fds.push_back(fd);
+      out.push_back(ntohs(a.sin_port));
+    }
+    for (int fd : fds) ::close(fd);
+    return out;
+  }();
+  return ports;
+}
+
+eprosima::fastrtps::rtps::Locator_t Loopback(std::uint32_t port) {
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, 127, 0, 0, 1);
+  l.port = port;
+  return l;
+}
+
+}  // namespace
+
+void Participant::MakePrivate(fdds::DomainParticipantQos& qos) {
+  static std::atomic<int> next{0};
+  const std::vector<std::uint32_t> ports = PrivatePorts();
+  const int k = next.fetch_add(1) % kPrivateSlots;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back("127.0.0.1");
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports = {udp};
+  auto& b = qos.wire_protocol().builtin;
+  b.metatrafficMulticastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.push_back(Loopback(ports[k]));
+  b.initialPeersList.clear();
+  for (int i = 0; i < kPrivateSlots; ++i)
+    if (i != k) b.initialPeersList.push_back(Loopback(ports[i]));
+  qos.wire_protocol().default_multicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.clear();
+  qos.wire_protocol().default_unicast_locator_list.push_back(Loopback(ports[kPrivateSlots + k]));
+}
+
 Participant::Participant(int domain_id, const std::string& qos_file, const std::string& name,
                          std::function<void(const ParticipantId&)> on_lost) {
   LoadQosProfiles(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   // TACTEX_DDS_LOCALHOST=1: UDP bound to 127.0.0.1 (and shared memory), so
-  // nothing this participant sends leaves the host (tests, --local runs)
+  // nothing this participant sends leaves the host (tests)
   const char* lh = std::getenv("TACTEX_DDS_LOCALHOST");
-  const std::string profile = lh && std::string(lh) == "1" ? "tactex_participant_localhost" : "tactex_participant";
+  const char* tr = std::getenv("TACTEX_DDS_TRANSPORT");
+  const bool priv = tr && std::string(tr) == "private";
+  const std::string profile =
+      priv || (lh && std::string(lh) == "1") ? "tactex_participant_localhost" : "tactex_participant";
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
+  if (priv) MakePrivate(qos);
   qos.name(name);
   if (on_lost) loss_listener_ = std::make_unique<LossListener>(std::move(on_lost));
   // only discovery reaches this listener: every other status stays with its entity
   participant_ = factory->create_participant(domain_id, qos, loss_listener_.get(), fdds::StatusMask::none());
   if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  participant_->register_content_filter_factory(kAddresseeFilterClass, &AddresseeFactory());
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {
@@ -100,7 +231,8 @@ fdds::DataWriter* Participant::MakeWriter(fdds::Topic* t, const std::string& pro
   return w;
 }
 
-fdds::DataReader* Participant::MakeReader(fdds::Topic* t, const std::string& profile, fdds::DataReaderListener* l,
+fdds::DataReader* Participant::MakeReader(fdds::TopicDescription* t, const std::string& profile,
+                                          fdds::DataReaderListener* l,
                                           const std::function<void(fdds::DataReaderQos&)>& tune) {
   fdds::DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
@@ -109,6 +241,21 @@ fdds::DataReader* Participant::MakeReader(fdds::Topic* t, const std::string& pro
   fdds::DataReader* r = subscriber_->create_datareader(t, qos, l, fdds::StatusMask::data_available());
   if (!r) throw std::runtime_error("cannot create a reader on '" + t->get_name() + "' with profile " + profile);
   return r;
+}
+
+fdds::DataReader* Participant::MakeFilteredReader(fdds::Topic* t, const std::string& profile,
+                                                  fdds::DataReaderListener* l, const std::string& field,
+                                                  const std::string& value,
+                                                  const std::function<void(fdds::DataReaderQos&)>& tune) {
+  if (field != "client_id") throw std::invalid_argument("only client_id filters exist, not " + field);
+  fdds::ContentFilteredTopic* cft = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    cft = participant_->create_contentfilteredtopic(t->get_name() + "/" + field + "=" + value, t,
+                                                    kAddresseeExpression, {value}, kAddresseeFilterClass);
+  }
+  if (!cft) throw std::runtime_error("cannot create a content filter on '" + t->get_name() + "' (" + field + ")");
+  return MakeReader(cft, profile, l, tune);
 }
 
 int MatchedReaders(fdds::DataWriter* w) {

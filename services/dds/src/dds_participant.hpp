@@ -8,10 +8,12 @@
 #include <mutex>
 #include <string>
 
+#include <algorithm>
 #include <array>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -62,6 +64,10 @@ class NotifyListener final : public fdds::DataReaderListener {
   std::function<void(fdds::DataReader*)> fn_;
 };
 
+/// The content filter class of the goal topics and its one expression.
+inline constexpr const char* kAddresseeFilterClass = "TACTEX_ADDRESSEE";
+inline constexpr const char* kAddresseeExpression = "client_id = %0";
+
 /// Topic names: every service has its own set, so several share a domain.
 std::string TopicName(const std::string& service, const char* leaf);
 inline constexpr const char* kServicesTopic = "tactex/services";
@@ -100,6 +106,19 @@ class Participant {
                            const std::function<void(fdds::DataReaderQos&)>& tune = {}) {
     return MakeReader(TopicFor<PubSubType>(topic), profile, listener, tune);
   }
+  /// A reader on a content-filtered view of a goal topic: only samples whose
+  /// client_id (`field`) equals `value` (filter class kAddresseeFilterClass,
+  /// registered on every participant of ours, so the service's writers
+  /// filter before sending; another vendor's writer sends all and the reader
+  /// filters).
+  template <class PubSubType>
+  fdds::DataReader* FilteredReader(const std::string& topic, const std::string& profile,
+                                   fdds::DataReaderListener* listener, const std::string& field,
+                                   const std::string& value,
+                                   const std::function<void(fdds::DataReaderQos&)>& tune = {}) {
+    fdds::Topic* t = TopicFor<PubSubType>(topic);
+    return MakeFilteredReader(t, profile, listener, field, value, tune);
+  }
   std::uint64_t malformed() const { return malformed_.load(); }
   /// A sample that deserialized but is inconsistent (dropped by the caller).
   void CountMalformed() { malformed_.fetch_add(1); }
@@ -117,11 +136,15 @@ class Participant {
     return MakeTopic(topic, type);
   }
   static ReturnCode_t ReturnOk();
+  static void MakePrivate(fdds::DomainParticipantQos& qos);
   fdds::Topic* MakeTopic(const std::string& topic, const std::string& type);
   fdds::DataWriter* MakeWriter(fdds::Topic* t, const std::string& profile,
                                const std::function<void(fdds::DataWriterQos&)>& tune);
-  fdds::DataReader* MakeReader(fdds::Topic* t, const std::string& profile, fdds::DataReaderListener* l,
+  fdds::DataReader* MakeReader(fdds::TopicDescription* t, const std::string& profile, fdds::DataReaderListener* l,
                                const std::function<void(fdds::DataReaderQos&)>& tune);
+  fdds::DataReader* MakeFilteredReader(fdds::Topic* t, const std::string& profile, fdds::DataReaderListener* l,
+                                       const std::string& field, const std::string& value,
+                                       const std::function<void(fdds::DataReaderQos&)>& tune);
 
   class LossListener;
   std::unique_ptr<LossListener> loss_listener_;
@@ -133,6 +156,16 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::atomic<std::uint64_t> malformed_{0};
 };
+
+/// Resource limits of an endpoint on a keyless topic: one instance whose
+/// history holds the profile's KEEP_LAST depth (Fast DDS's default of 400
+/// samples per instance would refuse a deeper history).
+inline void KeylessLimits(fdds::ResourceLimitsQosPolicy& rl, const fdds::HistoryQosPolicy& h) {
+  const int depth = h.kind == fdds::KEEP_LAST_HISTORY_QOS ? std::max(1, h.depth) : 5000;
+  rl.max_instances = 1;
+  rl.max_samples_per_instance = depth;
+  rl.max_samples = depth;
+}
 
 /// Matched counts, for waits.
 int MatchedReaders(fdds::DataWriter* w);

@@ -25,7 +25,7 @@ class ExplorationClient::Impl {
   ClientConfig config_;
   ClientCallbacks cb_;
   std::unique_ptr<detail::Participant> part_;
-  fdds::DataWriter *goal_w_ = nullptr, *cancel_w_ = nullptr;
+  fdds::DataWriter *goal_w_ = nullptr, *command_w_ = nullptr;
   fdds::DataReader *status_r_ = nullptr, *progress_r_ = nullptr, *cloud_r_ = nullptr, *event_r_ = nullptr,
                    *result_r_ = nullptr, *service_r_ = nullptr;
   std::vector<std::unique_ptr<detail::NotifyListener>> listeners_;
@@ -37,16 +37,42 @@ class ExplorationClient::Impl {
   std::map<GoalId, GoalResult> results_;
   std::map<GoalId, std::string> result_client_;  // the client id each result was addressed to
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
-  bool service_seen_ = false;
   std::set<std::string> seen_services_;  // every service name announced on the domain
-  bool service_disposed_ = false;      // its announcement instance went NOT_ALIVE
-  Clock::time_point service_heard_{};  // its last announcement
-  fdds::InstanceHandle_t service_handle_;
-  bool LostLocked() const {
-    if (!service_seen_) return false;
-    return service_disposed_ ||
-           Clock::now() - service_heard_ > std::chrono::milliseconds(config_.service_lost_after_ms);
+  struct Instance {
+    ServiceDescription desc;
+    fdds::InstanceHandle_t handle;
+    bool disposed = false;     // its announcement went NOT_ALIVE (a clean shutdown)
+    Clock::time_point heard{};  // its last announcement
+    int sent_since = 0;        // our goals sent to it since that announcement (its load lags)
+  };
+  std::map<std::string, Instance> instances_;  // of our service, by instance id
+  std::map<GoalId, std::string> goal_instance_;  // where each goal we sent went
+  std::map<GoalId, std::map<std::string, GoalStatusInfo>> replies_;  // command replies, by instance
+  bool AliveLocked(const Instance& i) const {
+    return !i.disposed && Clock::now() - i.heard <= std::chrono::milliseconds(config_.service_lost_after_ms);
   }
+  // the instance that serves `goal` is gone; with no goal: every instance seen
+  bool LostLocked(const GoalId* goal) const {
+    if (goal) {
+      auto g = goal_instance_.find(*goal);
+      if (g == goal_instance_.end()) return false;
+      auto i = instances_.find(g->second);
+      return i == instances_.end() || !AliveLocked(i->second);
+    }
+    if (instances_.empty()) return false;
+    for (const auto& [id, i] : instances_)
+      if (AliveLocked(i)) return false;
+    return true;
+  }
+  std::string LostMessage(const GoalId& goal) const {
+    auto g = goal_instance_.find(goal);
+    const std::string inst = g == goal_instance_.end() ? "" : g->second;
+    auto i = instances_.find(inst);
+    const std::string who = "service '" + config_.service_name + "' (instance " + inst + ")";
+    if (i != instances_.end() && i->second.disposed) return who + " shut down before the goal ended";
+    return who + " not heard from for " + std::to_string(config_.service_lost_after_ms) + " ms";
+  }
+  std::string PickInstanceLocked();
   std::vector<GoalId> answered_;  // goal requests to unregister
   std::mutex result_take_mutex_;  // OnResult may run on several transport threads
   msg::Result result_in_;
@@ -78,6 +104,8 @@ void ManyInstances(fdds::ResourceLimitsQosPolicy& rl, const fdds::HistoryQosPoli
 }
 void ManyInstancesW(fdds::DataWriterQos& q) { ManyInstances(q.resource_limits(), q.history()); }
 void ManyInstancesR(fdds::DataReaderQos& q) { ManyInstances(q.resource_limits(), q.history()); }
+void KeylessW(fdds::DataWriterQos& q) { detail::KeylessLimits(q.resource_limits(), q.history()); }
+void KeylessR(fdds::DataReaderQos& q) { detail::KeylessLimits(q.resource_limits(), q.history()); }
 }  // namespace
 
 ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
@@ -90,24 +118,29 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
   if (config_.client_id.size() > 63 || config_.service_name.size() > 63)
     throw std::invalid_argument(std::string(config_.client_id.size() > 63 ? "client_id" : "service_name") +
                                 " is longer than the 63 characters the protocol carries");
+  if (config_.instance.size() > 31)
+    throw std::invalid_argument("instance is longer than the 31 characters the protocol carries");
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
   const std::string& s = config_.service_name;
   part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
                                                 "tactex-client-" + config_.client_id.substr(0, 8));
   goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer", ManyInstancesW);
-  cancel_w_ = part_->Writer<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_writer");
-  status_r_ = part_->Reader<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_reader",
-                                                       Listen<msg::GoalStatus>(&Impl::OnStatus), ManyInstancesR);
-  progress_r_ = part_->Reader<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_reader",
-                                                       Listen<msg::Progress>(&Impl::OnProgress), ManyInstancesR);
-  cloud_r_ = part_->Reader<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_reader",
-                                                      Listen<msg::CloudChunk>(&Impl::OnCloud), ManyInstancesR);
-  event_r_ = part_->Reader<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_reader",
-                                                                Listen<msg::ReconfigurationEvent>(&Impl::OnEvent), ManyInstancesR);
-  result_r_ = part_->Reader<msg::ResultPubSubType>(TopicName(s, "result"), "result_reader",
-                                                   Listen<msg::Result>(&Impl::OnResult), ManyInstancesR);
+  command_w_ = part_->Writer<msg::GoalCommandPubSubType>(TopicName(s, "command"), "command_writer", KeylessW);
+  // the goal topics through a filter on our client id: the service's writers
+  // send us our own goals' samples and the replies addressed to us only
+  const std::string& me = config_.client_id;
+  status_r_ = part_->FilteredReader<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_reader",
+                                                               Listen<msg::GoalStatus>(&Impl::OnStatus), "client_id", me, KeylessR);
+  progress_r_ = part_->FilteredReader<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_reader",
+                                                               Listen<msg::Progress>(&Impl::OnProgress), "client_id", me, KeylessR);
+  cloud_r_ = part_->FilteredReader<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_reader",
+                                                              Listen<msg::CloudChunk>(&Impl::OnCloud), "client_id", me, KeylessR);
+  event_r_ = part_->FilteredReader<msg::ReconfigurationEventPubSubType>(
+      TopicName(s, "events"), "event_reader", Listen<msg::ReconfigurationEvent>(&Impl::OnEvent), "client_id", me, KeylessR);
+  result_r_ = part_->FilteredReader<msg::ResultPubSubType>(TopicName(s, "result"), "result_reader",
+                                                           Listen<msg::Result>(&Impl::OnResult), "client_id", me, KeylessR);
   service_r_ = part_->Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader",
-                                                         Listen<msg::ServiceInfo>(&Impl::OnService));
+                                                         Listen<msg::ServiceInfo>(&Impl::OnService), ManyInstancesR);
 }
 
 void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
@@ -117,13 +150,22 @@ void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
     if (!info.valid_data) continue;
     GoalStatusInfo s = detail::FromIdl(m);
     if (static_cast<int>(s.state) > static_cast<int>(GoalState::kRejected)) continue;
+    if (s.client_id != config_.client_id) continue;  // a filter that did not filter (another vendor's writer)
+    if (s.reply) {  // an answer to one of our commands
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        replies_[s.id][s.instance] = s;
+      }
+      cv_.notify_all();
+      continue;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      // a duplicate-id rejection addressed to another client is not ours
-      if (sent_.count(s.id) && s.client_id != config_.client_id) continue;
-      // our own cancel overtook our goal (two topics, no order between them):
-      // the goal is not ended by that
-      if (sent_.count(s.id) && s.code == ReasonCode::kUnknownGoal) continue;
+      // the goal went to one instance: another's word on its id is not ours
+      auto gi = goal_instance_.find(s.id);
+      if (gi != goal_instance_.end() && !s.instance.empty() && s.instance != gi->second &&
+          s.revision < 1000)
+        continue;
       auto it = status_.find(s.id);
       if (it != status_.end()) {
         if (IsTerminal(it->second.state) && it->second.client_id == s.client_id) continue;
@@ -142,7 +184,7 @@ void ExplorationClient::Impl::OnProgress(fdds::DataReader* r) {
   msg::Progress m;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
-    if (!info.valid_data) continue;
+    if (!info.valid_data || m.client_id().to_string() != config_.client_id) continue;
     if (cb_.on_progress) cb_.on_progress(m.goal_id(), detail::FromIdl(m), m.stamp_ns());
   }
 }
@@ -151,7 +193,7 @@ void ExplorationClient::Impl::OnCloud(fdds::DataReader* r) {
   msg::CloudChunk m;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
-    if (!info.valid_data || !cb_.on_cloud) continue;
+    if (!info.valid_data || !cb_.on_cloud || m.client_id().to_string() != config_.client_id) continue;
     std::vector<exploration::ContactPoint> pts;
     pts.reserve(m.points().size());
     for (const auto& p : m.points()) pts.push_back(detail::FromIdl(p));
@@ -163,7 +205,7 @@ void ExplorationClient::Impl::OnEvent(fdds::DataReader* r) {
   msg::ReconfigurationEvent m;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
-    if (!info.valid_data) continue;
+    if (!info.valid_data || m.client_id().to_string() != config_.client_id) continue;
     if (cb_.on_event) cb_.on_event(m.goal_id(), detail::FromIdl(m));
   }
 }
@@ -180,11 +222,11 @@ void ExplorationClient::Impl::OnResult(fdds::DataReader* r) {
       part_->CountMalformed();
       continue;
     }
+    if (m.client_id().to_string() != config_.client_id) continue;
     GoalResult res = detail::FromIdl(m);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (sent_.count(res.id) && m.client_id().to_string() != config_.client_id) continue;
-      if (!sent_.count(res.id)) {
+      if (!sent_.count(res.id)) {  // fetched
         foreign_results_.push_back(res.id);
         if (foreign_results_.size() > 32) {
           results_.erase(foreign_results_.front());
@@ -205,9 +247,9 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
     if (!info.valid_data) {  // disposed (a clean shutdown) or its writer gone
       std::lock_guard<std::mutex> lock(mutex_);
-      if (service_seen_ && info.instance_handle == service_handle_ &&
-          info.instance_state != fdds::ALIVE_INSTANCE_STATE)
-        service_disposed_ = true;
+      if (info.instance_state != fdds::ALIVE_INSTANCE_STATE)
+        for (auto& [id, inst] : instances_)
+          if (inst.handle == info.instance_handle) inst.disposed = true;
       cv_.notify_all();
       continue;
     }
@@ -218,13 +260,45 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
     if (m.name().to_string() != config_.service_name) continue;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      service_seen_ = true;
-      service_disposed_ = false;
-      service_heard_ = Clock::now();
-      service_handle_ = info.instance_handle;
+      Instance& inst = instances_[m.instance().to_string()];
+      inst.desc = detail::FromIdl(m);
+      inst.handle = info.instance_handle;
+      inst.disposed = false;
+      inst.heard = Clock::now();
+      inst.sent_since = 0;
     }
     cv_.notify_all();
   }
+}
+
+// the configured instance, else the live one with the lowest load (its
+// announced running and queued goals plus ours sent since, per slot); ties
+// go to the lower instance id
+std::string ExplorationClient::Impl::PickInstanceLocked() {
+  if (!config_.instance.empty()) {
+    auto it = instances_.find(config_.instance);
+    if (it == instances_.end() || !AliveLocked(it->second)) {
+      std::string seen;
+      for (const auto& [id, i] : instances_)
+        if (AliveLocked(i)) seen += (seen.empty() ? "" : ", ") + id;
+      throw std::runtime_error("instance '" + config_.instance + "' of service '" + config_.service_name +
+                               "' not seen (live instances: " + (seen.empty() ? "none" : seen) + ")");
+    }
+    return config_.instance;
+  }
+  std::string best;
+  double best_load = 0.0;
+  for (const auto& [id, i] : instances_) {
+    if (!AliveLocked(i)) continue;
+    const double load = (i.desc.running + i.desc.queued + i.sent_since) /
+                        static_cast<double>(std::max(1, i.desc.max_concurrent_goals));
+    if (best.empty() || load < best_load) {
+      best = id;
+      best_load = load;
+    }
+  }
+  if (best.empty()) throw std::runtime_error("no live instance of service '" + config_.service_name + "' seen");
+  return best;
 }
 
 ExplorationClient::ExplorationClient(ClientConfig config, ClientCallbacks callbacks)
@@ -236,12 +310,13 @@ const std::string& ExplorationClient::client_id() const { return impl_->config_.
 bool ExplorationClient::WaitForService(Duration timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    bool seen;
+    bool seen = false;
     {
       std::lock_guard<std::mutex> lock(impl_->mutex_);
-      seen = impl_->service_seen_;
+      for (const auto& [id, i] : impl_->instances_)
+        seen |= impl_->AliveLocked(i) && (impl_->config_.instance.empty() || id == impl_->config_.instance);
     }
-    if (seen && detail::MatchedReaders(impl_->goal_w_) > 0 && detail::MatchedReaders(impl_->cancel_w_) > 0 &&
+    if (seen && detail::MatchedReaders(impl_->goal_w_) > 0 && detail::MatchedReaders(impl_->command_w_) > 0 &&
         detail::MatchedWriters(impl_->status_r_) > 0 && detail::MatchedWriters(impl_->result_r_) > 0)
       return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -291,25 +366,90 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
     impl_->goal_w_->unregister_instance(&key, fdds::HANDLE_NIL);
   }
   msg::GoalRequest m = detail::ToIdl(goal, impl_->config_.service_name, impl_->config_.client_id);
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex_);
+    const std::string inst = impl_->PickInstanceLocked();
+    m.instance(inst);
+    impl_->goal_instance_[goal.id] = inst;
+    ++impl_->instances_[inst].sent_since;
+  }
   if (impl_->goal_w_->write(&m) != true) throw std::runtime_error("goal write failed");
   return goal.id;
 }
 
-void ExplorationClient::Cancel(const GoalId& id) {
-  msg::CancelRequest m;
+namespace {
+msg::GoalCommand MakeCommand(const GoalId& id, const ClientConfig& c, CommandKind kind, const std::string& instance) {
+  msg::GoalCommand m;
   m.goal_id(id);
-  m.service(impl_->config_.service_name);
-  m.client_id(impl_->config_.client_id);
-  m.all_of_client(false);
-  impl_->cancel_w_->write(&m);
+  m.service(c.service_name);
+  m.instance(instance);
+  m.client_id(c.client_id);
+  m.kind(static_cast<std::uint8_t>(kind));
+  return m;
+}
+}  // namespace
+
+void ExplorationClient::Cancel(const GoalId& id) {
+  const std::string inst = InstanceOf(id);  // empty: every instance acts on it if it knows it
+  msg::GoalCommand m = MakeCommand(id, impl_->config_, CommandKind::kCancel, inst);
+  impl_->command_w_->write(&m);
 }
 
 void ExplorationClient::CancelAll() {
-  msg::CancelRequest m;
-  m.service(impl_->config_.service_name);
-  m.client_id(impl_->config_.client_id);
-  m.all_of_client(true);
-  impl_->cancel_w_->write(&m);
+  msg::GoalCommand m = MakeCommand(GoalId{}, impl_->config_, CommandKind::kCancelAll, "");
+  impl_->command_w_->write(&m);
+}
+
+std::optional<GoalStatusInfo> ExplorationClient::Command(const GoalId& id, CommandKind kind, Duration timeout) {
+  std::vector<std::string> asked;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex_);
+    impl_->replies_.erase(id);
+    for (const auto& [inst, i] : impl_->instances_)
+      if (impl_->AliveLocked(i)) asked.push_back(inst);
+  }
+  for (const std::string& inst : asked) {  // each instance answers the command addressed to it
+    msg::GoalCommand m = MakeCommand(id, impl_->config_, kind, inst);
+    impl_->command_w_->write(&m);
+  }
+  std::unique_lock<std::mutex> lock(impl_->mutex_);
+  auto known = [&]() -> const GoalStatusInfo* {
+    auto it = impl_->replies_.find(id);
+    if (it == impl_->replies_.end()) return nullptr;
+    for (const auto& [inst, st] : it->second)
+      if (st.code != ReasonCode::kUnknownGoal) return &st;
+    return nullptr;
+  };
+  auto all_answered = [&] {
+    auto it = impl_->replies_.find(id);
+    return it != impl_->replies_.end() && it->second.size() >= asked.size();
+  };
+  impl_->cv_.wait_for(lock, timeout, [&] { return known() || all_answered(); });
+  if (const GoalStatusInfo* st = known()) return *st;
+  auto it = impl_->replies_.find(id);
+  if (it == impl_->replies_.end() || it->second.empty()) return std::nullopt;
+  return it->second.begin()->second;  // REJECTED unknown_goal
+}
+
+std::optional<GoalResult> ExplorationClient::Fetch(const GoalId& id, Duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  auto st = Command(id, CommandKind::kFetch, timeout);
+  if (!st || !IsTerminal(st->state) || st->state == GoalState::kRejected) return std::nullopt;
+  return WaitForResult(id, std::chrono::duration_cast<Duration>(std::max(Clock::duration::zero(), deadline - Clock::now())));
+}
+
+std::vector<ServiceDescription> ExplorationClient::Instances() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  std::vector<ServiceDescription> out;
+  for (const auto& [id, i] : impl_->instances_)
+    if (impl_->AliveLocked(i)) out.push_back(i.desc);
+  return out;
+}
+
+std::string ExplorationClient::InstanceOf(const GoalId& id) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex_);
+  auto it = impl_->goal_instance_.find(id);
+  return it == impl_->goal_instance_.end() ? std::string() : it->second;
 }
 
 std::optional<GoalStatusInfo> ExplorationClient::GetStatus(const GoalId& id, Duration timeout) {
@@ -329,7 +469,7 @@ std::optional<GoalStatusInfo> ExplorationClient::WaitForEnd(const GoalId& id, Du
   const auto deadline = Clock::now() + timeout;
   // in slices: silence is noticed by the clock, not by a notification
   while (!ended()) {
-    if (impl_->sent_.count(id) && impl_->LostLocked()) {
+    if (impl_->sent_.count(id) && impl_->LostLocked(&id)) {
       GoalStatusInfo s;
       auto it = impl_->status_.find(id);
       if (it != impl_->status_.end()) s = it->second;
@@ -337,10 +477,7 @@ std::optional<GoalStatusInfo> ExplorationClient::WaitForEnd(const GoalId& id, Du
       s.client_id = impl_->config_.client_id;
       s.state = GoalState::kAborted;
       s.code = ReasonCode::kServiceLost;
-      s.message = impl_->service_disposed_
-                      ? "service '" + impl_->config_.service_name + "' shut down before the goal ended"
-                      : "service '" + impl_->config_.service_name + "' not heard from for " +
-                            std::to_string(impl_->config_.service_lost_after_ms) + " ms";
+      s.message = impl_->LostMessage(id);
       impl_->status_[id] = s;
       break;
     }
@@ -360,7 +497,9 @@ std::vector<std::string> ExplorationClient::SeenServices() const {
 
 bool ExplorationClient::ServiceLost() const {
   std::lock_guard<std::mutex> lock(impl_->mutex_);
-  return impl_->LostLocked();
+  for (const auto& [goal, inst] : impl_->goal_instance_)
+    if (impl_->LostLocked(&goal)) return true;
+  return impl_->LostLocked(nullptr);
 }
 
 std::optional<GoalResult> ExplorationClient::WaitForResult(const GoalId& id, Duration timeout) {
@@ -377,21 +516,25 @@ std::vector<ServiceDescription> ExplorationClient::ListServices(int domain_id, D
                                                                 const std::string& qos_profile_file) {
   detail::Participant part(domain_id, qos_profile_file.empty() ? DefaultQosProfileFile() : qos_profile_file,
                            "tactex-list");
-  fdds::DataReader* r = part.Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader", nullptr);
+  fdds::DataReader* r =
+      part.Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader", nullptr, ManyInstancesR);
   std::this_thread::sleep_for(listen);
-  std::map<std::string, ServiceDescription> found;
+  std::map<std::pair<std::string, std::string>, ServiceDescription> found;  // (name, instance)
+  std::map<fdds::InstanceHandle_t, std::pair<std::string, std::string>> handles;
   msg::ServiceInfo m;
   fdds::SampleInfo info;
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
-    if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) found[m.name().to_string()] = detail::FromIdl(m);
-    else if (!info.valid_data) {
-      // a disposal: the service stopped
-      for (auto it = found.begin(); it != found.end(); ++it)
-        if (it->second.name == m.name().to_string()) { found.erase(it); break; }
+    if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
+      const auto key = std::make_pair(m.name().to_string(), m.instance().to_string());
+      found[key] = detail::FromIdl(m);
+      handles[info.instance_handle] = key;
+    } else if (!info.valid_data) {  // a disposal: the instance stopped
+      auto h = handles.find(info.instance_handle);
+      if (h != handles.end()) found.erase(h->second);
     }
   }
   std::vector<ServiceDescription> out;
-  for (auto& [name, d] : found) out.push_back(d);
+  for (auto& [key, d] : found) out.push_back(d);
   return out;
 }
 

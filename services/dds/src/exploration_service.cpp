@@ -21,6 +21,10 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   host_ = host;
+  const GoalId r = NewGoalId();
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%02x%02x%02x%02x", r[0], r[1], r[2], r[3]);
+  instance_ = hex;
   if (config_.goal_isolation == "process") {
     worker_executable_ = config_.worker_executable.empty() ? DefaultWorkerExecutable() : config_.worker_executable;
     if (access(worker_executable_.c_str(), X_OK) != 0)
@@ -63,66 +67,51 @@ void ExplorationService::Impl::CreateEndpoints() {
                                                   }
                                                   NotifyDispatcher();
                                                 });
-  // histories sized from the validated limits (a full KEEP_LAST history never blocks write())
-  const int keep = config_.max_retained_goals + config_.max_concurrent_goals + config_.max_queued_goals + 64;
-  auto keyed = [keep](fdds::DataWriterQos& q) {
-    q.resource_limits().max_instances = keep;
-    q.resource_limits().max_samples_per_instance = 1;
-    q.resource_limits().max_samples = keep;
-  };
-  // cloud and events are keyed per goal too, with deeper histories (Fast
-  // DDS's default of 10 instances failed every write of the 11th goal)
-  auto deep = [keep](fdds::DataWriterQos& q) {
-    const int depth = std::max(1, q.history().depth);
-    q.resource_limits().max_instances = keep;
-    q.resource_limits().max_samples_per_instance = depth;
-    q.resource_limits().max_samples = keep * depth;
-  };
-  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", deep);
-  result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyed);
-  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer", deep);
-  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer", deep);
-  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer", deep);
+  // the goal topics are keyless: one KEEP_LAST history per writer (depths in
+  // the QoS file), nothing registered or unregistered per goal
+  auto keyless = [](fdds::DataWriterQos& q) { detail::KeylessLimits(q.resource_limits(), q.history()); };
+  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", keyless);
+  result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyless);
+  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer", keyless);
+  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer", keyless);
+  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer", keyless);
   service_w_ = part_->Writer<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_writer");
   listener_ = std::make_unique<detail::NotifyListener>([this](fdds::DataReader*) { NotifyDispatcher(); });
-  const int clients = 4 * keep;  // pending goal requests of all clients
+  // pending goal requests of all clients
+  const int clients = 4 * (config_.max_retained_goals + config_.max_concurrent_goals + config_.max_queued_goals + 64);
   goal_r_ = part_->Reader<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_reader", listener_.get(),
                                                       [clients](fdds::DataReaderQos& q) {
                                                         q.resource_limits().max_instances = clients;
                                                         q.resource_limits().max_samples_per_instance = 1;
                                                         q.resource_limits().max_samples = clients;
                                                       });
-  cancel_r_ = part_->Reader<msg::CancelRequestPubSubType>(TopicName(s, "cancel"), "cancel_reader", listener_.get());
+  command_r_ = part_->Reader<msg::GoalCommandPubSubType>(TopicName(s, "command"), "command_reader", listener_.get(),
+                                                         [](fdds::DataReaderQos& q) {
+                                                           detail::KeylessLimits(q.resource_limits(), q.history());
+                                                         });
 }
 
 void ExplorationService::Impl::Start() {
   if (running_) return;
-  if (!config_.state_dir.empty() && !store_) {
+  if (!store_) {  // durable in state_dir, else in memory (this incarnation's retained results)
     store_ = std::make_unique<detail::GoalStore>(config_.state_dir, config_.service_name);
-    const int n = store_->AbortUnfinished("the service restarted while the goal was queued or running");
-    Log("goal state in " + store_->path() + (n ? ": " + std::to_string(n) + " goal(s) alive at the last stop "
-                                                  "end ABORTED service_restart" : ""));
+    if (store_->durable()) {
+      const int n = store_->AbortUnfinished("the service restarted while the goal was queued or running");
+      Log("goal state in " + store_->path() + (n ? ": " + std::to_string(n) + " goal(s) alive at the last stop "
+                                                    "end ABORTED service_restart" : ""));
+    }
   }
   ProbeBackend();
   std::string kinds;
   for (auto k : limits_.supported_kinds) kinds += std::string(kinds.empty() ? "" : ", ") + hal::ObjectKindName(k);
   CreateEndpoints();
-  if (store_) {  // the goals that ended before the restart are retained again
-    std::vector<detail::GoalStore::Row> rows;
-    {
-      std::lock_guard<std::mutex> lock(store_mutex_);
-      rows = store_->Ended();
-    }
-    for (const auto& row : rows) ServeStored(row);
-    if (!rows.empty()) Log("serving " + std::to_string(rows.size()) + " stored goal result(s) again");
-  }
   stop_dispatch_ = false;
   stop_publish_ = false;
   running_ = true;
   publisher_ = std::thread([this] { PublishLoop(); });
   dispatcher_ = std::thread([this] { DispatchLoop(); });
   Announce();
-  Log("serving on domain " + std::to_string(config_.domain_id) + " with backend '" + config_.backend +
+  Log("instance " + instance_ + " serving on domain " + std::to_string(config_.domain_id) + " with backend '" + config_.backend +
       "' (objects: " + kinds + "), up to " + std::to_string(config_.max_concurrent_goals) + " goals at once, " +
       std::to_string(config_.max_queued_goals) + " queued, each goal in " +
       (config_.goal_isolation == "process" ? "its own worker process (" + worker_executable_ + ")"
@@ -156,6 +145,7 @@ void ExplorationService::Impl::Stop() {
   result_w_->wait_for_acknowledgments(flush);
   msg::ServiceInfo info;
   info.name(config_.service_name);
+  info.instance(instance_);
   service_w_->dispose(&info, fdds::HANDLE_NIL);
   service_w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   {
@@ -205,7 +195,7 @@ void ExplorationService::Impl::DispatchLoop() {
     }
     if (stop_dispatch_) break;
     TakeGoals();
-    TakeCancels();
+    TakeCommands();
     CancelGoalsOfLostClients();
     ReapAndStart();
     SweepRetention();
@@ -253,6 +243,18 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     ++stats_.goals_rejected;
   };
   if (AnswerFromStore(m)) return;
+  // a pool: another instance's goal (or a previous incarnation's, which this
+  // one's store does not know) is not this instance's business
+  if (m.instance().to_string() != instance_) {
+    if (m.instance().to_string().empty()) {
+      reject(ReasonCode::kInvalidField, "instance: empty; a goal names the service instance that runs it "
+                                        "(ServiceInfo.instance on " + std::string(detail::kServicesTopic) + ")");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.ignored_samples;
+    return;
+  }
   bool duplicate = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -311,9 +313,16 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     std::lock_guard<std::mutex> slock(stats_mutex_);
     ++stats_.goals_accepted;
   }
-  if (store_) {  // durable before anyone hears ACCEPTED: never run twice
+  {  // durable before anyone hears ACCEPTED: never run twice
     std::lock_guard<std::mutex> slock(store_mutex_);
     store_->Accepted(rec->id, rec->client_id);
+  }
+  auto early = early_cancels_.find(rec->id);
+  if (early != early_cancels_.end() && early->second.first == rec->client_id) {
+    early_cancels_.erase(early);
+    EndWithoutRun(rec, GoalState::kCanceled, ReasonCode::kNone, "canceled by the client before it arrived");
+    Log("goal " + ToString(rec->id) + " from " + rec->client_id + " CANCELED on arrival (its cancel came first)");
+    return;
   }
   // ACCEPTED is written before the worker exists: nothing can overtake it
   PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, slot ? "starting" : "queued",
@@ -329,8 +338,9 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
 
 // under mutex_
 void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
-  auto write_progress = [this, id = rec->id](const exploration::ProgressSample& p, std::uint64_t stamp) {
-    msg::Progress m = detail::ToIdl(id, p, stamp);
+  auto write_progress = [this, id = rec->id, client = rec->client_id](const exploration::ProgressSample& p,
+                                                                     std::uint64_t stamp) {
+    msg::Progress m = detail::ToIdl(id, client, p, stamp);
     return progress_w_->write(&m);
   };
   rec->box = std::make_shared<detail::GoalOutbox>();
@@ -369,38 +379,76 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
 }
 
-void ExplorationService::Impl::TakeCancels() {
-  msg::CancelRequest m;
+void ExplorationService::Impl::TakeCommands() {
+  msg::GoalCommand m;
   fdds::SampleInfo info;
   while (true) {
-    const auto rc = cancel_r_->take_next_sample(&m, &info);
+    const auto rc = command_r_->take_next_sample(&m, &info);
     if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
     if (rc != detail::ReturnCode_t::RETCODE_OK || !info.valid_data) continue;
-    if (m.service().to_string() != config_.service_name || !detail::ValidCancel(m)) {
+    const std::string inst = m.instance().to_string();
+    if (m.service().to_string() != config_.service_name || !detail::ValidCommand(m) ||
+        (!inst.empty() && inst != instance_)) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       ++stats_.ignored_samples;
       continue;
     }
+    HandleCommand(m);
+  }
+  const auto now = Clock::now();
+  for (auto it = early_cancels_.begin(); it != early_cancels_.end();)
+    it = now - it->second.second > std::chrono::seconds(30) ? early_cancels_.erase(it) : std::next(it);
+}
+
+void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
+  const auto kind = static_cast<CommandKind>(m.kind());
+  const std::string from = m.client_id().to_string();
+  if (kind == CommandKind::kCancelAll) {
     std::vector<RecordPtr> targets;
-    bool unknown = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (m.all_of_client()) {
-        for (auto& [id, rec] : records_)
-          if (rec->client_id == m.client_id().to_string() && !rec->ended) targets.push_back(rec);
-      } else {
-        auto it = records_.find(m.goal_id());
-        if (it != records_.end() && !it->second->ended) targets.push_back(it->second);
-        unknown = it == records_.end();
-      }
-    }
-    if (unknown) {  // answered, so the sender does not wait out its timeout
-      PublishReject(m.goal_id(), m.client_id().to_string(), ReasonCode::kUnknownGoal,
-                    "cancel: goal_id " + ToString(m.goal_id()) + " is not a goal of this service");
-      Log("cancel of unknown goal " + ToString(m.goal_id()) + " REJECTED (unknown_goal)");
+      for (auto& [id, rec] : records_)
+        if (rec->client_id == from && !rec->ended) targets.push_back(rec);
     }
     for (auto& rec : targets) CancelRecord(rec, false);
+    return;
   }
+  const GoalId& id = m.goal_id();
+  RecordPtr rec;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = records_.find(id);
+    if (it != records_.end()) rec = it->second;
+  }
+  std::optional<detail::GoalStore::Row> row;
+  if (!rec || (rec->ended && kind == CommandKind::kFetch)) row = FindStored(id);
+  if (!rec && !row) {
+    if (kind == CommandKind::kCancel) early_cancels_[id] = {from, Clock::now()};
+    if (m.instance().to_string() != instance_) return;  // broadcast: answered by the instance that knows it
+    GoalStatusInfo st;
+    st.id = id;
+    st.state = GoalState::kRejected;
+    st.code = ReasonCode::kUnknownGoal;
+    st.message = "goal_id " + ToString(id) + " is not a goal of instance " + instance_ + " of service '" +
+                 config_.service_name + "'";
+    PublishReply(st, from);
+    Log("command " + std::to_string(m.kind()) + " on unknown goal " + ToString(id) + " REJECTED (unknown_goal)");
+    return;
+  }
+  if (kind == CommandKind::kCancel && rec && !rec->ended) CancelRecord(rec, false);
+  if (kind == CommandKind::kFetch && row) {
+    ServeStored(*row, from, true);
+    return;
+  }
+  GoalStatusInfo st;
+  if (rec) {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    st = rec->status;
+  } else {
+    st = row->status;
+  }
+  st.id = id;
+  PublishReply(st, from);
 }
 
 // a client's participant left the domain: its unfinished goals end (policy cancel)
@@ -461,9 +509,19 @@ void ExplorationService::Impl::ReapAndStart() {
   if (changed) Announce();
 }
 
-// ended records leave the histories after the retention time (or when too many)
+// ended records leave memory after the retention time (or when too many); the
+// store keeps their answers as long (GoalStore::Prune)
 void ExplorationService::Impl::SweepRetention() {
   const auto now = Clock::now();
+  if (now - last_prune_ >= std::chrono::seconds(1)) {  // the store's answers expire like the records
+    last_prune_ = now;
+    std::lock_guard<std::mutex> lock(store_mutex_);
+    try {
+      store_->Prune(config_.max_retained_goals, config_.result_retention_s);
+    } catch (const std::exception& e) {
+      Log(std::string("goal state store: ") + e.what());
+    }
+  }
   const auto keep = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.result_retention_s));
   std::lock_guard<std::mutex> lock(mutex_);
   while (!ended_.empty() &&
@@ -471,21 +529,6 @@ void ExplorationService::Impl::SweepRetention() {
     RecordPtr rec = ended_.front();
     if (rec->worker && !rec->worker_joined) break;
     ended_.pop_front();
-    msg::GoalStatus s;
-    s.goal_id(rec->id);
-    s.client_id(rec->client_id);
-    status_w_->dispose(&s, fdds::HANDLE_NIL);
-    status_w_->unregister_instance(&s, fdds::HANDLE_NIL);
-    msg::Result r;
-    r.goal_id(rec->id);
-    r.client_id(rec->client_id);
-    result_w_->unregister_instance(&r, fdds::HANDLE_NIL);
-    msg::CloudChunk c;
-    c.goal_id(rec->id);
-    cloud_w_->unregister_instance(&c, fdds::HANDLE_NIL);
-    msg::ReconfigurationEvent e;
-    e.goal_id(rec->id);
-    event_w_->unregister_instance(&e, fdds::HANDLE_NIL);
     auto it = records_.find(rec->id);
     if (it != records_.end() && it->second == rec) records_.erase(it);
   }
@@ -494,6 +537,7 @@ void ExplorationService::Impl::SweepRetention() {
 void ExplorationService::Impl::Announce() {
   ServiceDescription d;
   d.name = config_.service_name;
+  d.instance = instance_;
   d.backend = config_.backend;
   d.host = host_;
   d.pid = static_cast<int>(getpid());

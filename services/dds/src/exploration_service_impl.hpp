@@ -55,7 +55,8 @@ class ExplorationService::Impl {
   // dispatcher
   void DispatchLoop();
   void TakeGoals();
-  void TakeCancels();
+  void TakeCommands();
+  void HandleCommand(const msg::GoalCommand& m);
   void HandleGoal(const msg::GoalRequest& m, const detail::ParticipantId& from);
   void CancelGoalsOfLostClients();
   void CancelRecord(const RecordPtr& rec, bool during_shutdown);
@@ -68,6 +69,9 @@ class ExplorationService::Impl {
   bool Drain(const RecordPtr& rec);
   void PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg, int queue_pos = -1);
   void PublishReject(const GoalId& id, const std::string& client, ReasonCode code, const std::string& msg);
+  /// the answer to a command, addressed to its sender: `st` as this instance
+  /// knows the goal (reply set, addressee replaced)
+  void PublishReply(GoalStatusInfo st, const std::string& to);
   void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
   /// the result sample's CDR when a state store keeps it, else empty
   std::string WriteResult(const RecordPtr& rec, const GoalResult& r);
@@ -83,7 +87,7 @@ class ExplorationService::Impl {
   std::unique_ptr<detail::Participant> part_;
   fdds::DataWriter *status_w_ = nullptr, *progress_w_ = nullptr, *cloud_w_ = nullptr, *event_w_ = nullptr,
                    *result_w_ = nullptr, *service_w_ = nullptr;
-  fdds::DataReader *goal_r_ = nullptr, *cancel_r_ = nullptr;
+  fdds::DataReader *goal_r_ = nullptr, *command_r_ = nullptr;
   std::unique_ptr<detail::NotifyListener> listener_;
 
   std::mutex mutex_;  // records_, queue_, ended_, counters
@@ -122,8 +126,20 @@ class ExplorationService::Impl {
   std::unique_ptr<detail::GoalStore> store_;  // state_dir; guarded by store_mutex_
   std::mutex store_mutex_;
   void StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr);
+  /// a running goal's contacts so far, as its stored partial result (what
+  /// a restart after kill -9 answers), at most every kCheckpointPeriod
+  void Checkpoint(const RecordPtr& rec, bool force);
+  static constexpr std::chrono::seconds kCheckpointPeriod{2};
   bool AnswerFromStore(const msg::GoalRequest& m);
-  void ServeStored(const detail::GoalStore::Row& row);
+  /// the stored goal's result (when kept) and final status, addressed to
+  /// `to`; as a reply to a command when `reply`
+  void ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply);
+  std::optional<detail::GoalStore::Row> FindStored(const GoalId& id);
+  Clock::time_point last_prune_{};  // dispatcher thread
+  std::string instance_;  // random per incarnation: what goals address
+  // cancels of goal ids not (yet) known, by the sender: a goal arriving
+  // after its own cancel (two topics, no order between them) ends CANCELED
+  std::map<GoalId, std::pair<std::string, Clock::time_point>> early_cancels_;  // dispatcher thread only
   std::string worker_executable_;  // process isolation: the program and
   std::string worker_config_yaml_;  // the config each worker validates with
 };

@@ -13,6 +13,9 @@ void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, 
   if (st.revision > 0 && !IsTerminal(s) && static_cast<int>(s) <= static_cast<int>(st.state)) return;
   st.id = rec->id;
   st.client_id = rec->client_id;
+  st.owner = rec->client_id;
+  st.instance = instance_;
+  st.reply = false;
   st.state = s;
   st.code = code;
   st.message = text;
@@ -21,6 +24,17 @@ void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, 
   ++st.revision;
   msg::GoalStatus m = detail::ToIdl(st);
   if (!status_w_->write(&m)) CountFailedWrite("status of goal " + ToString(rec->id));
+}
+
+void ExplorationService::Impl::PublishReply(GoalStatusInfo st, const std::string& to) {
+  if (st.owner.empty() && !st.reply) st.owner = st.client_id;
+  st.client_id = to;
+  st.instance = instance_;
+  st.reply = true;
+  if (st.backend.empty()) st.backend = config_.backend;
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  msg::GoalStatus m = detail::ToIdl(st);
+  if (!status_w_->write(&m)) CountFailedWrite("reply about goal " + ToString(st.id));
 }
 
 void ExplorationService::Impl::CountFailedWrite(const std::string& what) {
@@ -62,20 +76,13 @@ void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, 
 std::string ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
   std::lock_guard<std::mutex> lock(result_sample_mutex_);  // dispatcher and publisher share result_sample_
   detail::ToIdl(r, rec->client_id, &result_sample_);
-  // Fast DDS 2.9 keeps a copy of the first sample written to a new instance
-  // (the instance's key payload): register with the key alone, so the full
-  // cloud (3.6 MB for 10^5 points) is not copied a second time.
-  msg::Result key;
-  key.goal_id(result_sample_.goal_id());
-  key.client_id(result_sample_.client_id());
-  const fdds::InstanceHandle_t h = result_w_->register_instance(&key);
-  if (result_w_->write(&result_sample_, h) != detail::ReturnCode_t::RETCODE_OK) CountFailedWrite("result of goal " + ToString(rec->id));
+  result_sample_.instance(instance_);
+  if (!result_w_->write(&result_sample_)) CountFailedWrite("result of goal " + ToString(rec->id));
   last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
-  return store_ ? detail::EncodeResult(result_sample_) : std::string();
+  return detail::EncodeResult(result_sample_);
 }
 
 void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr) {
-  if (!store_) return;
   std::lock_guard<std::mutex> lock(store_mutex_);
   try {
     store_->Ended(rec->id, r.state, r.code, r.message, result_cdr);
@@ -85,24 +92,43 @@ void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult
   }
 }
 
-// a goal id the store knows: it ran (or was alive) before; never run it again
-// publishes a stored goal's final status and result as this incarnation's
-// retained answer (late joiners, `tactex fetch`, a re-delivered request)
-void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row) {
-  auto rec = std::make_shared<GoalRecord>();
-  rec->id = row.status.id;
-  rec->client_id = row.status.client_id;
+std::optional<detail::GoalStore::Row> ExplorationService::Impl::FindStored(const GoalId& id) {
+  std::lock_guard<std::mutex> lock(store_mutex_);
+  try {
+    return store_->Find(id);
+  } catch (const std::exception& e) {
+    Log(std::string("goal state store: ") + e.what());
+    return std::nullopt;
+  }
+}
+
+// a stored goal's result (the final one, or the partial one of a goal that
+// was running when the service died) and final status, addressed to `to`
+void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply) {
   msg::Result stored;
   if (!row.result_cdr.empty() && detail::Decode(row.result_cdr, &stored)) {
     std::lock_guard<std::mutex> lock(result_sample_mutex_);
-    result_sample_ = stored;
-    msg::Result key;
-    key.goal_id(stored.goal_id());
-    key.client_id(stored.client_id());
-    result_w_->write(&result_sample_, result_w_->register_instance(&key));
+    result_sample_ = std::move(stored);
+    result_sample_.client_id(to);
+    result_sample_.instance(instance_);
+    result_sample_.state(static_cast<std::uint8_t>(row.status.state));  // a checkpoint's: the stored end wins
+    result_sample_.code(static_cast<std::uint8_t>(row.status.code));
+    result_sample_.message(row.status.message.substr(0, 255));
+    if (!result_w_->write(&result_sample_)) CountFailedWrite("stored result of goal " + ToString(row.status.id));
   }
-  // a goal passes at most four states in one incarnation: the stored answer
+  GoalStatusInfo st = row.status;
+  st.owner = row.status.client_id;
+  st.backend = config_.backend;
+  if (reply) {
+    PublishReply(st, to);
+    return;
+  }
+  // the owner sent the goal again: the stored end is its answer. A goal
+  // passes at most four states in one incarnation: the stored answer
   // supersedes whatever revision the previous one reached
+  auto rec = std::make_shared<GoalRecord>();
+  rec->id = row.status.id;
+  rec->client_id = row.status.client_id;
   rec->status.revision = 1000;
   rec->status.state = GoalState::kAccepted;
   PublishStatus(rec, row.status.state, row.status.code, row.status.message);
@@ -112,25 +138,50 @@ void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row) {
   MarkEnded(rec);
 }
 
+// a goal id the store knows: it ran (or was alive) before; never run it again
 bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
-  if (!store_) return false;
-  std::optional<detail::GoalStore::Row> row;
-  {
-    std::lock_guard<std::mutex> lock(store_mutex_);
-    row = store_->Find(m.goal_id());
-  }
-  if (!row) return false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (records_.count(m.goal_id())) return false;  // this incarnation's own: the usual rules
   }
+  std::optional<detail::GoalStore::Row> row = FindStored(m.goal_id());
+  if (!row) return false;
   const std::string client = m.client_id().to_string();
   if (row->status.client_id != client) return false;  // another client's id: rejected as a duplicate below
-  ServeStored(*row);
-  Log("goal " + ToString(row->status.id) + " from " + client + " was accepted before a restart: answered " +
+  ServeStored(*row, client, false);
+  Log("goal " + ToString(row->status.id) + " from " + client + " was accepted before: answered " +
       GoalStateName(row->status.state) + " (" + ReasonCodeName(row->status.code) +
       ") from the state store, not run again");
   return true;
+}
+
+void ExplorationService::Impl::Checkpoint(const RecordPtr& rec, bool force) {
+  if (!store_->durable() || rec->contacts.size() == rec->checkpointed_contacts) return;
+  const auto now = Clock::now();
+  if (!force && now - rec->checkpointed_at < kCheckpointPeriod) return;
+  GoalResult r;
+  r.id = rec->id;
+  r.state = GoalState::kAborted;
+  r.code = ReasonCode::kServiceRestart;
+  r.message = "the service stopped while the goal ran: the contacts so far";
+  r.backend = config_.backend;
+  r.scene_name = rec->scene_name;
+  r.cloud = rec->contacts;
+  r.contacts = static_cast<int>(r.cloud.size());
+  r.events = rec->events;
+  r.cloud_chunks = rec->cloud_seq;
+  msg::Result m;
+  detail::ToIdl(r, rec->client_id, &m);
+  m.instance(instance_);
+  const std::string cdr = detail::EncodeResult(m);
+  std::lock_guard<std::mutex> lock(store_mutex_);
+  try {
+    store_->Checkpoint(rec->id, cdr);
+  } catch (const std::exception& e) {
+    Log(std::string("goal state store: ") + e.what());
+  }
+  rec->checkpointed_at = now;
+  rec->checkpointed_contacts = rec->contacts.size();
 }
 
 // under mutex_
@@ -194,6 +245,7 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   for (std::size_t i = 0; i < cloud.size(); i += kChunk) {
     msg::CloudChunk c;
     c.goal_id(rec->id);
+    c.client_id(rec->client_id);
     c.seq(rec->cloud_seq++);
     c.first_index(rec->cloud_index);
     const std::size_t n = std::min(kChunk, cloud.size() - i);
@@ -203,10 +255,17 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
     cloud_w_->write(&c);
   }
   for (const auto& e : events) {
-    msg::ReconfigurationEvent m = detail::ToIdl(rec->id, rec->event_seq++, e);
+    msg::ReconfigurationEvent m = detail::ToIdl(rec->id, rec->client_id, rec->event_seq++, e);
     event_w_->write(&m);
   }
+  if (store_->durable() && !done) {  // what a kill -9 of the service leaves of this goal
+    rec->contacts.insert(rec->contacts.end(), cloud.begin(), cloud.end());
+    rec->events.insert(rec->events.end(), events.begin(), events.end());
+    Checkpoint(rec, false);
+  }
   if (!done) return false;
+  rec->contacts = {};
+  rec->events = {};
   {
     // the slot is free before the end state goes out: a client that saw its
     // goal end and sends the next one finds room (the thread is joined later)
@@ -219,9 +278,6 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   const std::string cdr = WriteResult(rec, result);
   StoreEnded(rec, result, cdr);
   PublishStatus(rec, result.state, result.code, result.message);
-  msg::Progress key;
-  key.goal_id(rec->id);
-  progress_w_->unregister_instance(&key, fdds::HANDLE_NIL);
   Log("goal " + ToString(rec->id) + " " + GoalStateName(result.state) + ": " + result.message + ", " +
       std::to_string(result.steps) + " steps, " + std::to_string(result.contacts) + " contacts, " +
       std::to_string(result.cloud_chunks) + " chunks, " + std::to_string(result.wall_time_s) + " s");

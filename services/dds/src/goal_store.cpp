@@ -1,6 +1,9 @@
 #include "goal_store.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -55,9 +58,31 @@ class Stmt {
 }  // namespace
 
 GoalStore::GoalStore(const std::string& dir, const std::string& service) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  path_ = (std::filesystem::path(dir) / (service + ".sqlite")).string();
+  if (dir.empty()) {
+    path_ = ":memory:";
+  } else {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    // one file per live instance: the first <service>[.N].sqlite whose lock
+    // no running process holds (the kernel drops a lock at the holder's
+    // death, kill -9 included, so a restart takes the file it left)
+    for (int slot = 1; slot <= kMaxSlots && lock_fd_ < 0; ++slot) {
+      const std::string base = service + (slot == 1 ? "" : "." + std::to_string(slot)) + ".sqlite";
+      const std::string file = (std::filesystem::path(dir) / base).string();
+      const int fd = ::open((file + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd < 0)
+        throw std::runtime_error("service config 'state_dir': cannot create '" + file + ".lock' in '" + dir + "'");
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        lock_fd_ = fd;
+        path_ = file;
+      } else {
+        ::close(fd);
+      }
+    }
+    if (lock_fd_ < 0)
+      throw std::runtime_error("service config 'state_dir': '" + dir + "' is in use by " + std::to_string(kMaxSlots) +
+                               " running instances of service '" + service + "'");
+  }
   if (sqlite3_open(path_.c_str(), &db_) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -75,12 +100,14 @@ GoalStore::GoalStore(const std::string& dir, const std::string& service) {
   } catch (const std::exception& e) {
     sqlite3_close(db_);
     db_ = nullptr;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
     throw std::runtime_error("service config 'state_dir': '" + path_ + "': " + e.what());
   }
 }
 
 GoalStore::~GoalStore() {
   if (db_) sqlite3_close(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 void GoalStore::Exec(const std::string& sql) {
@@ -121,18 +148,10 @@ std::optional<GoalStore::Row> GoalStore::Find(const GoalId& id) {
   return ReadRow(s.get(), id);
 }
 
-std::vector<GoalStore::Row> GoalStore::Ended() {
-  Stmt s(db_, "SELECT client_id, state, code, message, result, goal_id FROM goals WHERE ended_at IS NOT NULL "
-              "ORDER BY ended_at");
-  std::vector<Row> rows;
-  while (s.Step()) {
-    GoalId id{};
-    if (sqlite3_column_bytes(s.get(), 5) != static_cast<int>(id.size())) continue;
-    const auto* b = static_cast<const std::uint8_t*>(sqlite3_column_blob(s.get(), 5));
-    std::copy(b, b + id.size(), id.begin());
-    rows.push_back(ReadRow(s.get(), id));
-  }
-  return rows;
+void GoalStore::Checkpoint(const GoalId& id, const std::string& result_cdr) {
+  Stmt s(db_, "UPDATE goals SET result = ? WHERE goal_id = ? AND ended_at IS NULL");
+  s.Blob(1, result_cdr.data(), static_cast<int>(result_cdr.size()));
+  s.Blob(2, id.data(), static_cast<int>(id.size())).Step();
 }
 
 void GoalStore::Accepted(const GoalId& id, const std::string& client_id) {

@@ -1,6 +1,8 @@
 #pragma once
-// Private: the service's durable memory of goals (ServiceConfig::state_dir),
-// an SQLite database <state_dir>/<service>.sqlite. Every accepted goal id is
+// Private: the service's memory of goals, an SQLite database: durable in
+// <state_dir>/<service>[.N].sqlite (ServiceConfig::state_dir; N: the
+// instance's slot when several instances share the directory), else in
+// memory (the retained results `tactex fetch` reads, for this incarnation). Every accepted goal id is
 // written before its ACCEPTED goes out and its final state and result (the
 // result sample's CDR) when it ends, so a restarted service never runs a goal
 // it accepted before, and answers a re-delivered one from here. Bounded by
@@ -23,8 +25,10 @@ class GoalStore {
     std::string result_cdr;  ///< msg::Result CDR, empty when none was kept
   };
 
-  /// Opens or creates dir/<service>.sqlite (dir is created). Throws
-  /// std::runtime_error naming the file and SQLite's reason.
+  /// Opens or creates the first dir/<service>[.N].sqlite no live process
+  /// holds (dir is created; a lock file beside it is held while this object
+  /// lives), N in 2..16 after the unnumbered one; dir empty: in memory.
+  /// Throws std::runtime_error naming the file and the reason.
   GoalStore(const std::string& dir, const std::string& service);
   ~GoalStore();
   GoalStore(const GoalStore&) = delete;
@@ -35,8 +39,10 @@ class GoalStore {
   /// kill -9) end ABORTED service_restart; returns how many.
   int AbortUnfinished(const std::string& why);
   std::optional<Row> Find(const GoalId& id);
-  /// Every ended goal, oldest end first (what a restarted service serves again).
-  std::vector<Row> Ended();
+  /// The partial result (CDR) of a goal still running, replaced at every
+  /// call: what survives when the service dies before the goal ends.
+  void Checkpoint(const GoalId& id, const std::string& result_cdr);
+  bool durable() const { return lock_fd_ >= 0; }
   void Accepted(const GoalId& id, const std::string& client_id);
   void Ended(const GoalId& id, GoalState state, ReasonCode code, const std::string& message,
              const std::string& result_cdr);
@@ -45,7 +51,9 @@ class GoalStore {
 
  private:
   void Exec(const std::string& sql);
+  static constexpr int kMaxSlots = 16;
   sqlite3* db_ = nullptr;
+  int lock_fd_ = -1;
   std::string path_;
 };
 

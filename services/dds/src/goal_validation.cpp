@@ -164,9 +164,10 @@ std::optional<Rejection> ValidateGoal(const msg::GoalRequest& m, const GoalLimit
   return std::nullopt;
 }
 
-bool ValidCancel(const msg::CancelRequest& m) {
+bool ValidCommand(const msg::GoalCommand& m) {
   if (!PrintableId(m.client_id().to_string(), false)) return false;
-  if (m.all_of_client()) return true;
+  if (m.kind() > static_cast<std::uint8_t>(CommandKind::kStatus)) return false;
+  if (m.kind() == static_cast<std::uint8_t>(CommandKind::kCancelAll)) return true;
   bool any = false;
   for (auto b : m.goal_id()) any |= (b != 0);
   return any;

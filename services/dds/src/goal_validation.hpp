@@ -33,8 +33,8 @@ struct ValidGoal {
 
 /// Fills `out` and returns nothing, or returns why the goal is rejected.
 std::optional<Rejection> ValidateGoal(const msg::GoalRequest& m, const GoalLimits& limits, ValidGoal* out);
-/// Cancel requests: client id and (unless all_of_client) goal id present.
-bool ValidCancel(const msg::CancelRequest& m);
+/// Commands: a known kind, client id and (unless cancel-all) goal id present.
+bool ValidCommand(const msg::GoalCommand& m);
 /// Printable ASCII, no control characters, non-empty when required.
 bool PrintableId(const std::string& s, bool allow_empty);
 /// Attractive grid size for an estimate (paper IV.A, per axis round(e/s)+1).

@@ -93,6 +93,9 @@ msg::GoalStatus ToIdl(const GoalStatusInfo& s) {
   msg::GoalStatus m;
   m.goal_id(s.id);
   m.client_id(s.client_id);
+  m.owner(s.owner);
+  m.instance(s.instance);
+  m.reply(s.reply);
   m.state(static_cast<std::uint8_t>(s.state));
   m.code(static_cast<std::uint8_t>(s.code));
   m.message(s.message.substr(0, 255));
@@ -106,6 +109,9 @@ GoalStatusInfo FromIdl(const msg::GoalStatus& m) {
   GoalStatusInfo s;
   s.id = m.goal_id();
   s.client_id = m.client_id().to_string();
+  s.owner = m.owner().to_string();
+  s.instance = m.instance().to_string();
+  s.reply = m.reply();
   s.state = static_cast<GoalState>(m.state());
   s.code = static_cast<ReasonCode>(m.code());
   s.message = m.message().to_string();
@@ -115,9 +121,11 @@ GoalStatusInfo FromIdl(const msg::GoalStatus& m) {
   return s;
 }
 
-msg::Progress ToIdl(const GoalId& id, const exploration::ProgressSample& p, std::uint64_t stamp_ns) {
+msg::Progress ToIdl(const GoalId& id, const std::string& client_id, const exploration::ProgressSample& p,
+                   std::uint64_t stamp_ns) {
   msg::Progress m;
   m.goal_id(id);
+  m.client_id(client_id);
   m.step(p.step);
   m.time_s(p.time_s);
   m.contacts(p.contacts);
@@ -216,9 +224,11 @@ std::vector<exploration::ContactPoint> FromIdl(const msg::CloudArrays& m) {
   return cloud;
 }
 
-msg::ReconfigurationEvent ToIdl(const GoalId& id, std::uint32_t seq, const exploration::ReconfigurationEvent& e) {
+msg::ReconfigurationEvent ToIdl(const GoalId& id, const std::string& client_id, std::uint32_t seq,
+                                const exploration::ReconfigurationEvent& e) {
   msg::ReconfigurationEvent m;
   m.goal_id(id);
+  m.client_id(client_id);
   m.seq(seq);
   m.kind(static_cast<std::uint8_t>(e.kind));
   m.step(e.step);
@@ -281,7 +291,7 @@ void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out) 
   }
   m.events().clear();
   std::uint32_t seq = 0;
-  for (const auto& e : r.events) m.events().push_back(ToIdl(r.id, seq++, e));
+  for (const auto& e : r.events) m.events().push_back(ToIdl(r.id, std::string(), seq++, e));
   m.attractive_points().clear();
   for (const auto& p : r.attractive_points) m.attractive_points().push_back(V(p));
 }
@@ -333,6 +343,7 @@ GoalResult FromIdl(const msg::Result& m) {
 msg::ServiceInfo ToIdl(const ServiceDescription& d) {
   msg::ServiceInfo m;
   m.name(d.name);
+  m.instance(d.instance);
   m.backend(d.backend);
   m.host(d.host);
   m.pid(d.pid);
@@ -346,6 +357,7 @@ msg::ServiceInfo ToIdl(const ServiceDescription& d) {
 ServiceDescription FromIdl(const msg::ServiceInfo& m) {
   ServiceDescription d;
   d.name = m.name().to_string();
+  d.instance = m.instance().to_string();
   d.backend = m.backend().to_string();
   d.host = m.host().to_string();
   d.pid = m.pid();

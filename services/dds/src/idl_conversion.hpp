@@ -21,13 +21,15 @@ exploration::ObjectEstimate FromIdl(const msg::ObjectEstimate& m);
 msg::GoalStatus ToIdl(const GoalStatusInfo& s);
 GoalStatusInfo FromIdl(const msg::GoalStatus& m);
 
-msg::Progress ToIdl(const GoalId& id, const exploration::ProgressSample& p, std::uint64_t stamp_ns);
+msg::Progress ToIdl(const GoalId& id, const std::string& client_id, const exploration::ProgressSample& p,
+                   std::uint64_t stamp_ns);
 exploration::ProgressSample FromIdl(const msg::Progress& m);
 
 msg::CloudPoint ToIdl(const exploration::ContactPoint& c);
 exploration::ContactPoint FromIdl(const msg::CloudPoint& m);
 
-msg::ReconfigurationEvent ToIdl(const GoalId& id, std::uint32_t seq, const exploration::ReconfigurationEvent& e);
+msg::ReconfigurationEvent ToIdl(const GoalId& id, const std::string& client_id, std::uint32_t seq,
+                                const exploration::ReconfigurationEvent& e);
 exploration::ReconfigurationEvent FromIdl(const msg::ReconfigurationEvent& m);
 
 /// The result's cloud as parallel arrays; `out` keeps its capacity.

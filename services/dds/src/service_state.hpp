@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "goal_validation.hpp"
 #include "goal_worker.hpp"
@@ -29,6 +30,10 @@ struct GoalRecord {
   bool executing_published = false;
   std::uint32_t cloud_seq = 0, cloud_index = 0, event_seq = 0;
   bool result_published = false;
+  std::vector<exploration::ContactPoint> contacts;  ///< so far, for the store's checkpoint (durable stores)
+  std::vector<exploration::ReconfigurationEvent> events;
+  Clock::time_point checkpointed_at{};
+  std::size_t checkpointed_contacts = 0;
   // end bookkeeping (service mutex)
   bool ended = false;
   Clock::time_point ended_at;

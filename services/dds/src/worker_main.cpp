@@ -59,7 +59,7 @@ class Outlet {
  public:
   Outlet(GoalId id, std::shared_ptr<GoalOutbox> box) : id_(id), box_(std::move(box)) {}
   void Progress(const exploration::ProgressSample& p, std::uint64_t stamp) {
-    AppendFrame(FrameType::kProgress, EncodeProgress(ToIdl(id_, p, stamp)), &pending_);
+    AppendFrame(FrameType::kProgress, EncodeProgress(ToIdl(id_, std::string(), p, stamp)), &pending_);
   }
   // sent when kFlushInterval has passed since the last send: a simulation
   // far faster than real time wakes the service at most 1 / kFlushInterval
@@ -111,7 +111,7 @@ class Outlet {
       AppendFrame(FrameType::kContacts, EncodeCloudChunk(c), &pending_);
     }
     std::uint32_t seq = 0;
-    for (const auto& e : events) AppendFrame(FrameType::kEvent, EncodeEvent(ToIdl(id_, seq++, e)), &pending_);
+    for (const auto& e : events) AppendFrame(FrameType::kEvent, EncodeEvent(ToIdl(id_, std::string(), seq++, e)), &pending_);
   }
   void Send() {
     if (!SendAll(kFd, pending_)) std::_Exit(3);  // the service is gone

@@ -16,6 +16,9 @@ struct ClientConfig {
   int domain_id = 0;
   std::string service_name = "tactex";  ///< the service addressed
   std::string client_id;                ///< empty: a fresh UUID
+  /// The instance of the service goals go to (ServiceDescription::instance);
+  /// empty: for each goal the least loaded instance seen.
+  std::string instance;
   std::string qos_profile_file;         ///< empty: the shipped profile
   /// The service announces itself at least once a second; silent this long
   /// [ms] (or disposed: it shut down) while a goal of ours has not ended,
@@ -33,7 +36,10 @@ struct ClientCallbacks {
   std::function<void(const GoalId&, const exploration::ReconfigurationEvent&)> on_event;
 };
 
-/// A client of one named service. Thread-safe.
+/// A client of one named service (one instance of it, or a pool of instances
+/// under that name: each goal is addressed to one). It receives only the
+/// samples addressed to its client id: its own goals' statuses, progress,
+/// contacts, events and results, and the replies to its commands. Thread-safe.
 class ExplorationClient {
  public:
   using Duration = std::chrono::milliseconds;
@@ -45,27 +51,45 @@ class ExplorationClient {
   ExplorationClient& operator=(const ExplorationClient&) = delete;
 
   const std::string& client_id() const;
-  /// True once the service announced itself and its goal reader matched ours.
+  /// True once an instance of the service (the configured one, if any)
+  /// announced itself and the goal endpoints matched ours.
   bool WaitForService(Duration timeout);
-  /// Publishes the goal (id assigned if zero) and returns its id. The answer
+  /// The live instances of the service seen so far.
+  std::vector<ServiceDescription> Instances() const;
+  /// The instance a goal of this client went to (empty: not sent by us).
+  std::string InstanceOf(const GoalId& id) const;
+  /// Publishes the goal (id assigned if zero) to one instance (the
+  /// configured one, else the least loaded) and returns its id. The answer
   /// (ACCEPTED or REJECTED) arrives as status. Throws std::invalid_argument
   /// for strings longer than the wire carries (scene_name, parameter names:
-  /// 63; mesh_path: 255) or more than 64 parameter overrides.
+  /// 63; mesh_path: 255) or more than 64 parameter overrides, and
+  /// std::runtime_error when no instance was seen (or not the configured one).
   GoalId SendGoal(GoalSpec goal);
-  /// Cancels one goal / every goal of this client.
+  /// Cancels one goal (at its instance when it is ours, else at every
+  /// instance) / every goal of this client. Fire and forget: Command() waits
+  /// for the answer.
   void Cancel(const GoalId& id);
   void CancelAll();
-  /// Latest status seen for the goal (waits up to timeout for a first one).
-  /// A client that joins after the goal ran receives the status topic's kept
-  /// history of the goal (its last states, oldest first), so its first answer
-  /// can be an earlier state; WaitForEnd gives the final one.
+  /// Sends a command about any goal (this client's or another's) to every
+  /// live instance and waits up to `timeout` for their replies: the reply of
+  /// the instance that knows the goal (its state there; after kCancel, the
+  /// state the cancel left), or REJECTED unknown_goal when every instance
+  /// answered that it does not know it; nullopt when none answered. kFetch
+  /// also makes the goal's result (final, or the partial cloud of a goal cut
+  /// by a service restart) come to this client: WaitForResult then has it.
+  std::optional<GoalStatusInfo> Command(const GoalId& id, CommandKind kind, Duration timeout);
+  /// A finished goal's result from whichever instance keeps it (Command
+  /// kFetch, then the result); nullopt when unknown, unfinished or not kept.
+  std::optional<GoalResult> Fetch(const GoalId& id, Duration timeout);
+  /// Latest status of a goal this client sent (waits up to timeout for a first one).
   std::optional<GoalStatusInfo> GetStatus(const GoalId& id, Duration timeout);
   /// Waits for a terminal status (REJECTED included). When the service is
   /// lost (ClientConfig::service_lost_after_ms) before a goal this client sent
   /// has ended, answers ABORTED with ReasonCode::kServiceLost (made here, not
   /// by the service; later calls give the same answer).
   std::optional<GoalStatusInfo> WaitForEnd(const GoalId& id, Duration timeout);
-  /// True when the service went silent or shut down (see WaitForEnd).
+  /// True when an instance serving a goal of ours went silent or shut down
+  /// (see WaitForEnd), or, before any goal, every instance seen did.
   bool ServiceLost() const;
   /// Names of every service that announced itself on the domain so far.
   std::vector<std::string> SeenServices() const;
@@ -74,7 +98,8 @@ class ExplorationClient {
   /// Samples the wrapped deserializers dropped.
   std::uint64_t malformed_samples() const;
 
-  /// Services announced on a domain (waits `listen` for announcements).
+  /// Service instances announced on a domain (waits `listen` for
+  /// announcements), by name then instance.
   static std::vector<ServiceDescription> ListServices(int domain_id, Duration listen,
                                                       const std::string& qos_profile_file = {});
 

@@ -40,6 +40,9 @@ enum class ReasonCode : std::uint8_t {
   kUnknownGoal,     ///< a cancel named a goal id the service does not know (REJECTED)
   kServiceRestart,  ///< the service restarted while the goal was queued or running (never run again)
 };
+
+/// What a GoalCommand asks (wire values).
+enum class CommandKind : std::uint8_t { kCancel = 0, kCancelAll = 1, kFetch = 2, kStatus = 3 };
 const char* ReasonCodeName(ReasonCode c);
 
 /// What a client asks for. Exactly the fields a client may set.
@@ -57,7 +60,10 @@ struct GoalSpec {
 
 struct GoalStatusInfo {
   GoalId id{};
-  std::string client_id;
+  std::string client_id;  ///< the addressee: the owner, or the client a reply answers
+  std::string owner;      ///< the client that sent the goal (empty: not known to the answering instance)
+  std::string instance;   ///< the service instance that wrote it
+  bool reply = false;     ///< an answer to a command (cancel, fetch, status query), not a state change
   GoalState state = GoalState::kAccepted;
   ReasonCode code = ReasonCode::kNone;
   std::string message;
@@ -91,8 +97,12 @@ struct GoalResult {
 };
 
 /// A service seen on the domain.
+/// One instance of a service seen on the domain. Several instances may serve
+/// one name (a pool); each goal is addressed to, and runs on, one of them.
 struct ServiceDescription {
-  std::string name, backend, host;
+  std::string name;
+  std::string instance;  ///< random per incarnation (8 hex digits)
+  std::string backend, host;
   int pid = 0;
   int max_concurrent_goals = 0, max_queued_goals = 0, running = 0, queued = 0;
 };
