@@ -39,9 +39,8 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
     y << "service_name: " << cfg.service_name << "\ndomain_id: " << cfg.domain_id
       << "\nbackend: stub\nbackend_options: {time_scale: 0}\nplugin_paths: [" << TACTEX_PLUGIN_BUILD_DIR
       << "]\nmax_concurrent_goals: 2\nmax_queued_goals: 8\n"
-      // retention never turns over here unless TACTEX_SOAK_RETAINED says so
-      // (docs/RELIABILITY.md, known problems: it reproduces the result loss)
-      << "max_retained_goals: " << Retained(kGoals + 100) << "\n";
+      // the retention turns over more than 900 times (TACTEX_SOAK_RETAINED: another count)
+      << "max_retained_goals: " << Retained(64) << "\n";
   }
   // every goal also goes through the server's SQLite state store
   std::string exe = TACTEX_BINARY_DIR "/apps/tactex-server", flag = "--config", file = dir + "/service.yaml",
