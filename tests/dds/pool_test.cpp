@@ -70,6 +70,7 @@ TEST(Pool, EachGoalRunsOnExactlyOneInstanceAndBothServe) {
     on_a += na;
     on_b += nb;
   }
+  std::printf("pool: 10 goals, %d ran on instance a, %d on b, each accepted once\n", on_a, on_b);
   EXPECT_GE(on_a, 3) << "the least-loaded choice spreads the goals";
   EXPECT_GE(on_b, 3);
   EXPECT_EQ(per_instance.size(), 2u);
@@ -116,8 +117,10 @@ TEST(Load, TwoHundredGoalsInThreeSecondsThenAHundredSequentialAllAnswered) {
     EXPECT_EQ(st->state, GoalState::kSucceeded) << st->message;
     results += client.WaitForResult(id, 30s).has_value();
   }
+  const double burst_s = SecondsSince(start);
   EXPECT_EQ(rejected, 0) << "258 places: none of 200 is refused";
   EXPECT_EQ(results, 200 - rejected);
+  const auto seq_start = Clock::now();
   for (int i = 0; i < 100; ++i) {
     const GoalId id = client.SendGoal(SphereGoal(20));
     auto st = client.WaitForEnd(id, 30s);
@@ -125,6 +128,8 @@ TEST(Load, TwoHundredGoalsInThreeSecondsThenAHundredSequentialAllAnswered) {
                                                           << (st ? GoalStateName(st->state) : "no final state");
     ASSERT_TRUE(client.WaitForResult(id, 30s)) << "sequential goal " << i << " has no result";
   }
+  std::printf("load: 200 goals sent in 3 s, all %d final states and results in %.1f s; then 100 sequential in "
+              "%.1f s\n", results, burst_s, SecondsSince(seq_start));
   kill(server.pid, SIGTERM);
   server.Wait();
 }
@@ -204,6 +209,8 @@ TEST(ShippedBinaries, AKilledServersRunningGoalLeavesItsPartialCloudFetchable) {
   ASSERT_TRUE(res) << "the re-delivered goal's answer carries its stored partial result";
   EXPECT_GT(res->cloud.size(), 0u);
   EXPECT_EQ(res->code, ReasonCode::kServiceRestart);
+  std::printf("partial: %d chunks streamed before the kill, %zu contacts in the stored partial result\n",
+              chunks.load(), res->cloud.size());
 
   Child f = Spawn({t.bin + "tactex", "fetch", "--domain", t.domain, "--service", t.name, ToString(id), "--out",
                    t.dir + "/fetched"},
