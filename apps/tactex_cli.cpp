@@ -1,6 +1,6 @@
 // tactex: client CLI of the exploration service.
 //   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
-//   tactex status GOAL_ID | cancel (GOAL_ID | --all --client ID) | list | scenes
+//   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes
 #include <unistd.h>
 
 #include <algorithm>
@@ -37,6 +37,15 @@ struct Common {
   std::string service = "tactex";
   std::string instance;  ///< explore: the instance of the service; empty = the least loaded
   std::string qos;
+  std::string security;  ///< DDS Security directory (scripts/make_security.sh); empty: off
+  dds::ClientConfig Client() const {
+    dds::ClientConfig cc;
+    cc.domain_id = domain;
+    cc.service_name = service;
+    cc.qos_profile_file = qos;
+    cc.security_dir = security;
+    return cc;
+  }
 };
 
 // the live line: step, contacts, attractive sources left, reconfigurations
@@ -154,10 +163,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   };
   goal.id = dds::NewGoalId();
   id = goal.id;
-  dds::ClientConfig cc;
-  cc.domain_id = conn.domain;
-  cc.service_name = conn.service;
-  cc.qos_profile_file = conn.qos;
+  dds::ClientConfig cc = conn.Client();
   if (!local) cc.instance = conn.instance;
   dds::ExplorationClient client(cc, cb);
   if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
@@ -177,7 +183,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   }
   client.SendGoal(goal);
   std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' instance " << client.InstanceOf(id)
-            << " (client " << client.client_id() << ")\n";
+            << " (client " << client.client_id() << ", cancel token " << client.CancelToken(id) << ")\n";
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -300,7 +306,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
 int Status(const Common& c, const std::string& goal_id) {
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
-  dds::ExplorationClient client({c.domain, c.service, "", c.qos});
+  dds::ExplorationClient client(c.Client());
   if (!client.WaitForService(5000ms)) {
     std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
     return 2;
@@ -324,11 +330,7 @@ int Fetch(const Common& c, const std::string& goal_id, const std::string& out_di
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   if (out_dir.empty()) throw std::invalid_argument("--out is required");
-  dds::ClientConfig cc;
-  cc.domain_id = c.domain;
-  cc.service_name = c.service;
-  cc.qos_profile_file = c.qos;
-  dds::ExplorationClient client(cc);
+  dds::ExplorationClient client(c.Client());
   if (!client.WaitForService(10000ms)) {
     std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
     return 2;
@@ -364,25 +366,21 @@ int Fetch(const Common& c, const std::string& goal_id, const std::string& out_di
   return 0;
 }
 
-int Cancel(const Common& c, const std::string& goal_id, bool all, const std::string& client_id) {
-  dds::ExplorationClient client({c.domain, c.service, client_id, c.qos});
+// only the goal's sender can cancel it: it proves that with the goal's
+// cancel token, which `tactex explore` printed
+int Cancel(const Common& c, const std::string& goal_id, const std::string& token) {
+  dds::GoalId id{};
+  if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
+  dds::ExplorationClient client(c.Client());
   if (!client.WaitForService(5000ms)) {
     std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
     return 2;
   }
-  if (all) {
-    client.CancelAll();
-    std::cout << "cancel requested for every goal of client " << client.client_id() << "\n";
-  } else {
-    dds::GoalId id{};
-    if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
-    auto st = client.Command(id, dds::CommandKind::kCancel, 10000ms);
-    std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer");
-    if (st && st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << "): " << st->message;
-    std::cout << "\n";
-    if (!st || st->state == dds::GoalState::kRejected) return 2;
-  }
-  std::this_thread::sleep_for(300ms);  // let the reliable cancel reach the service
+  auto st = client.Command(id, dds::CommandKind::kCancel, 10000ms, token);
+  std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer");
+  if (st && st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << "): " << st->message;
+  std::cout << "\n";
+  if (!st || st->state == dds::GoalState::kRejected) return 2;
   return 0;
 }
 
@@ -396,6 +394,8 @@ int main(int argc, char** argv) {
     s->add_option("--domain", c.domain, "DDS domain id")->check(CLI::Range(0, 232));
     s->add_option("--service", c.service, "service name (default tactex)");
     s->add_option("--qos", c.qos, "Fast DDS XML QoS profile file");
+    s->add_option("--security", c.security, "DDS Security: this client's directory from scripts/make_security.sh")
+        ->check(CLI::ExistingDirectory);
   };
 
   auto* explore = app.add_subcommand("explore", "send an exploration goal and write its outputs");
@@ -438,13 +438,12 @@ int main(int argc, char** argv) {
   std::string goal_id;
   status->add_option("goal_id", goal_id, "goal UUID")->required();
 
-  auto* cancel = app.add_subcommand("cancel", "cancel a goal, or every goal of a client");
+  auto* cancel = app.add_subcommand("cancel", "cancel a goal (with the cancel token its explore printed)");
   add_common(cancel);
-  bool all = false;
-  std::string client_id;
-  cancel->add_option("goal_id", goal_id, "goal UUID");
-  cancel->add_flag("--all", all, "every goal of --client");
-  cancel->add_option("--client", client_id, "client id (as printed by explore)");
+  std::string token;
+  cancel->add_option("goal_id", goal_id, "goal UUID")->required();
+  cancel->add_option("--token", token, "the goal's cancel token (32 hex digits, printed by tactex explore)")
+      ->required();
 
   auto* fetch = app.add_subcommand("fetch", "write the outputs of a retained goal (also after a service restart)");
   add_common(fetch);
@@ -468,13 +467,9 @@ int main(int argc, char** argv) {
     }
     if (*status) return Status(c, goal_id);
     if (*fetch) return Fetch(c, goal_id, fetch_out);
-    if (*cancel) {
-      if (all && client_id.empty()) throw std::invalid_argument("--all needs --client ID");
-      if (!all && goal_id.empty()) throw std::invalid_argument("give a goal id or --all --client ID");
-      return Cancel(c, goal_id, all, client_id);
-    }
+    if (*cancel) return Cancel(c, goal_id, token);
     if (*list) {
-      for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos))
+      for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos, c.security))
         std::cout << s.name << "  instance " << s.instance << "  backend " << s.backend << "  host " << s.host
                   << " pid " << s.pid << "  running " << s.running << "/" << s.max_concurrent_goals << "  queued "
                   << s.queued << "/" << s.max_queued_goals << "\n";

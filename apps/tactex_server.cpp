@@ -26,7 +26,7 @@ void Log(const std::string& line) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tactex exploration service (Fast DDS)"};
-  std::string config_file, backend, name, backend_options, isolation, state_dir;
+  std::string config_file, backend, name, backend_options, isolation, state_dir, security;
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;
   app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
@@ -45,6 +45,10 @@ int main(int argc, char** argv) {
   app.add_option("--state-dir", state_dir,
                  "where goal ids, final states and results survive a restart (SQLite); 'none': nowhere "
                  "(default: the config's state_dir, else $XDG_STATE_HOME/tactex or ~/.local/state/tactex)");
+  app.add_option("--security", security,
+                 "DDS Security: this service's directory from scripts/make_security.sh (authentication, access "
+                 "control, encryption); without it anyone on the domain can join")
+      ->check(CLI::ExistingDirectory);
   CLI11_PARSE(app, argc, argv);
 
   // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
     if (!backend_options.empty()) cfg.backend_options_yaml = backend_options;
     if (!isolation.empty()) cfg.goal_isolation = isolation;
     if (step_timeout > 0.0) cfg.backend_step_timeout_s = step_timeout;
+    if (!security.empty()) cfg.security_dir = security;
     if (!state_dir.empty()) cfg.state_dir = state_dir == "none" ? "" : state_dir;
     else if (cfg.state_dir.empty()) {
       const char* xdg = std::getenv("XDG_STATE_HOME");
@@ -73,6 +78,9 @@ int main(int argc, char** argv) {
     }
     tactex::dds::ExplorationService service(cfg, Log);
     service.Start();
+    if (cfg.security_dir.empty())
+      Log("DDS Security is off: any participant on domain " + std::to_string(cfg.domain_id) +
+          " can read every topic of this service (--security DIR turns it on)");
     int sig = 0;
     sigwait(&signals, &sig);
     Log(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ", shutting down");

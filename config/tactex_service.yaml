@@ -10,6 +10,9 @@ backend_start_timeout_s: 60   # worker start + backend configure, and the goal's
 client_lost_policy: cancel    # a client gone (shut down, or silent for 3 s): cancel its goals | keep them running
 # state_dir: /var/lib/tactex  # goal ids, final states, results (SQLite); tactex-server: ~/.local/state/tactex
 max_queued_goals: 8           # beyond that: REJECTED queue_full
+max_running_goals_per_client: 0   # quota per client id (0: none); over it: REJECTED quota
+max_queued_goals_per_client: 0
+# security: /etc/tactex/security/service   # DDS Security (scripts/make_security.sh); off: open to the domain
 default_steps: 2500           # paper V: 2500 steps of T = 0.04 s
 max_steps: 100000
 result_retention_s: 3600      # results kept for late joiners, from the goal's end

@@ -10,7 +10,7 @@ packages=(
   liburdfdom-dev liburdfdom-tools liburdfdom-headers-dev libtinyxml2-dev
   libpcl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libsqlite3-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libsqlite3-dev libssl-dev openssl
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
 )

@@ -1,7 +1,9 @@
 # DDS edge of tactex: IDL <-> core conversion, goal server, client, QoS.
 # Fast DDS headers stay in the src/*.cpp files; the public headers are pure C++.
 # SQLite keeps the service's goal state (src/goal_store.cpp).
+# OpenSSL's libcrypto hashes the goals' cancel tokens (src/ownership.cpp).
 find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED)
 add_library(tactex_dds SHARED
   src/protocol.cpp
   src/service_config.cpp
@@ -12,6 +14,7 @@ add_library(tactex_dds SHARED
   src/goal_process.cpp
   src/worker_pipe.cpp
   src/goal_store.cpp
+  src/ownership.cpp
   src/exploration_service.cpp
   src/exploration_service_publish.cpp
   src/exploration_client.cpp
@@ -20,7 +23,7 @@ add_library(tactex_dds SHARED
 tactex_layer_library(tactex_dds dds)
 target_link_libraries(tactex_dds
   PUBLIC tactex::exploration tactex::hal
-  PRIVATE tactex::idl yaml-cpp SQLite::SQLite3 Threads::Threads)
+  PRIVATE tactex::idl yaml-cpp SQLite::SQLite3 OpenSSL::Crypto Threads::Threads)
 set(TACTEX_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/tactex/config)
 target_compile_definitions(tactex_dds PRIVATE
   TACTEX_CONFIG_BUILD_DIR="${CMAKE_SOURCE_DIR}/config"

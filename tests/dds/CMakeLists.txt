@@ -22,14 +22,20 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
   tactex_add_test(tactex_dds_pool_test
     SOURCES pool_test.cpp
     LIBS tactex::dds tactex::scenes TIMEOUT 900 LABELS reliability)
+  # who may do what: ownership, quotas, DDS Security: `ctest -L security`
+  tactex_add_test(tactex_dds_security_test
+    SOURCES security_test.cpp
+    LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 600 LABELS security)
+  target_include_directories(tactex_dds_security_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
   tactex_add_test(tactex_dds_soak_test
     SOURCES soak_test.cpp
     LIBS tactex::dds tactex::scenes TIMEOUT 1200 LABELS reliability-soak)
-  foreach(t tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test)
+  foreach(t tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test
+            tactex_dds_security_test)
     add_dependencies(${t} tactex-server tactex)
   endforeach()
   foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_reliability_test
-            tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test)
+            tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test tactex_dds_security_test)
     foreach(p tactex_backend_stub tactex_backend_sim tactex-goal-worker)
       if(TARGET ${p})
         add_dependencies(${t} ${p})

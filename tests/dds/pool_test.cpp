@@ -75,9 +75,12 @@ TEST(Pool, EachGoalRunsOnExactlyOneInstanceAndBothServe) {
   EXPECT_GE(on_b, 3);
   EXPECT_EQ(per_instance.size(), 2u);
 
-  Child list = Spawn({t.bin + "tactex", "list", "--domain", t.domain}, t.dir + "/list.log");
-  ASSERT_EQ(list.Wait(), 0);
-  const std::string listed = Slurp(t.dir + "/list.log");
+  std::string listed;
+  for (int i = 0; i < 5 && Count(listed, t.name + "  instance ") < 2; ++i) {  // a list listens 1.5 s
+    Child list = Spawn({t.bin + "tactex", "list", "--domain", t.domain}, t.dir + "/list.log");
+    ASSERT_EQ(list.Wait(), 0);
+    listed = Slurp(t.dir + "/list.log");
+  }
   EXPECT_EQ(Count(listed, t.name + "  instance "), 2) << listed;
   EXPECT_NE(listed.find("pid " + std::to_string(a.pid)), std::string::npos) << listed;
   EXPECT_NE(listed.find("pid " + std::to_string(b.pid)), std::string::npos) << listed;
@@ -230,13 +233,16 @@ TEST(Locality, ALocalExploreIsNotVisibleFromAnotherProcess) {
   const BinaryTest t("local");
   Child server = t.StartServer({"--backend", "stub", "--domain", t.domain, "--name", t.name});
   Child local = Spawn({t.bin + "tactex", "explore", "--local", "--backend", "stub", "--backend-options",
-                       "{time_scale: 0.2}", "--domain", t.domain, "--scene", "sphere_r50_close", "--steps", "400",
+                       "{time_scale: 0.2}", "--domain", t.domain, "--scene", "sphere_r50_close", "--steps", "1500",
                        "--quiet", "--out", t.dir + "/local"},
                       t.dir + "/local.log");
   ASSERT_TRUE(Eventually([&] { return t.Log("local").find("sent to") != std::string::npos; }, 30s)) << t.Log("local");
-  Child list = Spawn({t.bin + "tactex", "list", "--domain", t.domain}, t.dir + "/list.log");
-  ASSERT_EQ(list.Wait(), 0);
-  const std::string listed = Slurp(t.dir + "/list.log");
+  std::string listed;
+  for (int i = 0; i < 5 && listed.find(t.name) == std::string::npos; ++i) {  // a list listens 1.5 s
+    Child list = Spawn({t.bin + "tactex", "list", "--domain", t.domain}, t.dir + "/list.log");
+    ASSERT_EQ(list.Wait(), 0);
+    listed = Slurp(t.dir + "/list.log");
+  }
   EXPECT_NE(listed.find(t.name), std::string::npos) << "the list must see the ordinary server:\n" << listed;
   EXPECT_EQ(listed.find("local-" + std::to_string(local.pid)), std::string::npos)
       << "the --local service was visible:\n" << listed;

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
@@ -15,6 +16,7 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/rtps/common/Token.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -47,18 +49,52 @@ class Participant::LossListener final : public fdds::DomainParticipantListener {
   explicit LossListener(std::function<void(const ParticipantId&)> fn) : fn_(std::move(fn)) {}
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    if (info.status != Info::REMOVED_PARTICIPANT && info.status != Info::DROPPED_PARTICIPANT) return;
     ParticipantId id{};
     for (std::size_t i = 0; i < id.size(); ++i) id[i] = info.info.m_guid.guidPrefix.value[i];
+    if (info.status == Info::DISCOVERED_PARTICIPANT) {
+      // PKI-DH's identity token names the certificate's subject (dds.cert.sn)
+      const std::string* sn = eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(
+          info.info.identity_token_, "dds.cert.sn");
+      if (sn) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        subjects_[id] = CommonName(*sn);
+      }
+      return;
+    }
+    if (info.status != Info::REMOVED_PARTICIPANT && info.status != Info::DROPPED_PARTICIPANT) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      subjects_.erase(id);
+    }
+    if (!fn_) return;
     try {
       fn_(id);
     } catch (...) {
     }
   }
+  std::string Subject(const ParticipantId& id) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = subjects_.find(id);
+    return it == subjects_.end() ? std::string() : it->second;
+  }
 
  private:
+  // "CN=alice,O=tactex" (or "/O=tactex/CN=alice") -> "alice"
+  static std::string CommonName(const std::string& sn) {
+    auto p = sn.find("CN=");
+    if (p == std::string::npos) return {};
+    p += 3;
+    const auto e = sn.find_first_of(",/", p);
+    return sn.substr(p, e == std::string::npos ? std::string::npos : e - p);
+  }
   std::function<void(const ParticipantId&)> fn_;
+  mutable std::mutex mutex_;
+  std::map<ParticipantId, std::string> subjects_;
 };
+
+std::string Participant::CommonNameOf(const ParticipantId& p) const {
+  return loss_listener_ ? loss_listener_->Subject(p) : std::string();
+}
 
 namespace {
 
@@ -175,8 +211,33 @@ void Participant::MakePrivate(fdds::DomainParticipantQos& qos) {
   qos.wire_protocol().default_unicast_locator_list.push_back(Loopback(ports[kPrivateSlots + k]));
 }
 
+namespace {
+
+// DDS Security's builtin plugins, configured from a make_security.sh directory
+void AddSecurity(const std::string& dir, fdds::DomainParticipantQos& qos) {
+  auto file = [&](const char* f) {
+    const std::string path = (std::filesystem::path(dir) / f).string();
+    if (!std::filesystem::is_regular_file(path))
+      throw std::invalid_argument("security directory '" + dir + "' lacks " + f +
+                                  " (make one with scripts/make_security.sh)");
+    return "file://" + std::filesystem::absolute(path).string();
+  };
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("identity_ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file("cert.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file("key.pem"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("permissions_ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file("permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
+
 Participant::Participant(int domain_id, const std::string& qos_file, const std::string& name,
-                         std::function<void(const ParticipantId&)> on_lost) {
+                         std::function<void(const ParticipantId&)> on_lost, const std::string& security_dir) {
   LoadQosProfiles(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
@@ -190,11 +251,20 @@ Participant::Participant(int domain_id, const std::string& qos_file, const std::
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
   if (priv) MakePrivate(qos);
+  if (!security_dir.empty()) {
+    AddSecurity(security_dir, qos);
+    secure_ = true;
+  }
   qos.name(name);
-  if (on_lost) loss_listener_ = std::make_unique<LossListener>(std::move(on_lost));
+  if (on_lost || secure_) loss_listener_ = std::make_unique<LossListener>(std::move(on_lost));
   // only discovery reaches this listener: every other status stays with its entity
   participant_ = factory->create_participant(domain_id, qos, loss_listener_.get(), fdds::StatusMask::none());
-  if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  if (!participant_)
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) +
+                             (secure_ ? " with the security files of '" + security_dir +
+                                            "' (a certificate, key or signed document that Fast DDS refused: "
+                                            "see its log above)"
+                                      : std::string()));
   participant_->register_content_filter_factory(kAddresseeFilterClass, &AddresseeFactory());
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

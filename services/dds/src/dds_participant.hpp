@@ -86,8 +86,11 @@ class Participant {
   /// Throws std::runtime_error on failure. `on_lost` (optional) is called on
   /// a Fast DDS thread when another participant leaves the domain: removed
   /// (it shut down) or dropped (its lease ran out: killed, or cut off).
+  /// `security_dir` (optional): DDS Security with the files of a directory
+  /// made by scripts/make_security.sh (std::invalid_argument naming a
+  /// missing file).
   Participant(int domain_id, const std::string& qos_file, const std::string& name,
-              std::function<void(const ParticipantId&)> on_lost = {});
+              std::function<void(const ParticipantId&)> on_lost = {}, const std::string& security_dir = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -120,6 +123,10 @@ class Participant {
     return MakeFilteredReader(t, profile, listener, field, value, tune);
   }
   std::uint64_t malformed() const { return malformed_.load(); }
+  bool secure() const { return secure_; }
+  /// With security: the CN of the certificate a remote participant
+  /// authenticated with (from its PKI-DH identity token); empty if unknown.
+  std::string CommonNameOf(const ParticipantId& p) const;
   /// A sample that deserialized but is inconsistent (dropped by the caller).
   void CountMalformed() { malformed_.fetch_add(1); }
 
@@ -148,6 +155,7 @@ class Participant {
 
   class LossListener;
   std::unique_ptr<LossListener> loss_listener_;
+  bool secure_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

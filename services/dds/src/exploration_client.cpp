@@ -10,6 +10,7 @@
 
 #include "dds_participant.hpp"
 #include "idl_conversion.hpp"
+#include "ownership.hpp"
 #include "tactex/dds/service_config.hpp"
 
 namespace tactex::dds {
@@ -38,6 +39,7 @@ class ExplorationClient::Impl {
   std::map<GoalId, std::string> result_client_;  // the client id each result was addressed to
   std::list<GoalId> foreign_results_;  // results of goals we did not send, oldest first
   std::set<std::string> seen_services_;  // every service name announced on the domain
+  const detail::Secret secret_ = detail::RandomSecret();  // this client's goals' cancel tokens derive from it
   struct Instance {
     ServiceDescription desc;
     fdds::InstanceHandle_t handle;
@@ -114,6 +116,13 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
   if (config_.service_lost_after_ms < 500 || config_.service_lost_after_ms > 600000)
     throw std::invalid_argument("client config 'service_lost_after_ms' = " +
                                 std::to_string(config_.service_lost_after_ms) + " must be in [500, 600000] ms");
+  if (!config_.security_dir.empty()) {  // the service accepts goals only under the certificate's CN
+    const std::string cn = detail::CertificateCommonName(config_.security_dir + "/cert.pem");
+    if (!config_.client_id.empty() && config_.client_id != cn)
+      throw std::invalid_argument("client_id '" + config_.client_id + "' is not the CN '" + cn +
+                                  "' of the certificate in '" + config_.security_dir + "'");
+    config_.client_id = cn;
+  }
   if (config_.client_id.empty()) config_.client_id = ToString(NewGoalId());
   if (config_.client_id.size() > 63 || config_.service_name.size() > 63)
     throw std::invalid_argument(std::string(config_.client_id.size() > 63 ? "client_id" : "service_name") +
@@ -123,7 +132,9 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
   const std::string& s = config_.service_name;
   part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
-                                                "tactex-client-" + config_.client_id.substr(0, 8));
+                                                "tactex-client-" + config_.client_id.substr(0, 8),
+                                                std::function<void(const detail::ParticipantId&)>(),
+                                                config_.security_dir);
   goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer", ManyInstancesW);
   command_w_ = part_->Writer<msg::GoalCommandPubSubType>(TopicName(s, "command"), "command_writer", KeylessW);
   // the goal topics through a filter on our client id: the service's writers
@@ -370,6 +381,8 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
     std::lock_guard<std::mutex> lock(impl_->mutex_);
     const std::string inst = impl_->PickInstanceLocked();
     m.instance(inst);
+    const detail::Digest d = detail::TokenDigest(detail::CancelToken(impl_->secret_, goal.id));
+    std::copy(d.begin(), d.end(), m.owner_digest().begin());
     impl_->goal_instance_[goal.id] = inst;
     ++impl_->instances_[inst].sent_since;
   }
@@ -378,8 +391,10 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
 }
 
 namespace {
-msg::GoalCommand MakeCommand(const GoalId& id, const ClientConfig& c, CommandKind kind, const std::string& instance) {
+msg::GoalCommand MakeCommand(const GoalId& id, const ClientConfig& c, CommandKind kind, const std::string& instance,
+                             const detail::Secret& secret = {}) {
   msg::GoalCommand m;
+  std::copy(secret.begin(), secret.end(), m.secret().begin());
   m.goal_id(id);
   m.service(c.service_name);
   m.instance(instance);
@@ -391,16 +406,28 @@ msg::GoalCommand MakeCommand(const GoalId& id, const ClientConfig& c, CommandKin
 
 void ExplorationClient::Cancel(const GoalId& id) {
   const std::string inst = InstanceOf(id);  // empty: every instance acts on it if it knows it
-  msg::GoalCommand m = MakeCommand(id, impl_->config_, CommandKind::kCancel, inst);
+  msg::GoalCommand m =
+      MakeCommand(id, impl_->config_, CommandKind::kCancel, inst, detail::CancelToken(impl_->secret_, id));
   impl_->command_w_->write(&m);
 }
 
 void ExplorationClient::CancelAll() {
-  msg::GoalCommand m = MakeCommand(GoalId{}, impl_->config_, CommandKind::kCancelAll, "");
+  msg::GoalCommand m = MakeCommand(GoalId{}, impl_->config_, CommandKind::kCancelAll, "", impl_->secret_);
   impl_->command_w_->write(&m);
 }
 
-std::optional<GoalStatusInfo> ExplorationClient::Command(const GoalId& id, CommandKind kind, Duration timeout) {
+std::string ExplorationClient::CancelToken(const GoalId& id) const {
+  return detail::ToHex(detail::CancelToken(impl_->secret_, id));
+}
+
+std::optional<GoalStatusInfo> ExplorationClient::Command(const GoalId& id, CommandKind kind, Duration timeout,
+                                                        const std::string& cancel_token) {
+  detail::Secret token{};
+  if (kind == CommandKind::kCancel) {
+    if (cancel_token.empty()) token = detail::CancelToken(impl_->secret_, id);
+    else if (!detail::ParseToken(cancel_token, &token))
+      throw std::invalid_argument("cancel token '" + cancel_token + "' is not 32 hex digits");
+  }
   std::vector<std::string> asked;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex_);
@@ -409,7 +436,7 @@ std::optional<GoalStatusInfo> ExplorationClient::Command(const GoalId& id, Comma
       if (impl_->AliveLocked(i)) asked.push_back(inst);
   }
   for (const std::string& inst : asked) {  // each instance answers the command addressed to it
-    msg::GoalCommand m = MakeCommand(id, impl_->config_, kind, inst);
+    msg::GoalCommand m = MakeCommand(id, impl_->config_, kind, inst, token);
     impl_->command_w_->write(&m);
   }
   std::unique_lock<std::mutex> lock(impl_->mutex_);
@@ -513,9 +540,10 @@ std::optional<GoalResult> ExplorationClient::WaitForResult(const GoalId& id, Dur
 std::uint64_t ExplorationClient::malformed_samples() const { return impl_->part_->malformed(); }
 
 std::vector<ServiceDescription> ExplorationClient::ListServices(int domain_id, Duration listen,
-                                                                const std::string& qos_profile_file) {
+                                                                const std::string& qos_profile_file,
+                                                                const std::string& security_dir) {
   detail::Participant part(domain_id, qos_profile_file.empty() ? DefaultQosProfileFile() : qos_profile_file,
-                           "tactex-list");
+                           "tactex-list", std::function<void(const detail::ParticipantId&)>(), security_dir);
   fdds::DataReader* r =
       part.Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader", nullptr, ManyInstancesR);
   std::this_thread::sleep_for(listen);

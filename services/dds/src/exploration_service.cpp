@@ -66,7 +66,8 @@ void ExplorationService::Impl::CreateEndpoints() {
                                                     lost_participants_.push_back(p);
                                                   }
                                                   NotifyDispatcher();
-                                                });
+                                                },
+                                                config_.security_dir);
   // the goal topics are keyless: one KEEP_LAST history per writer (depths in
   // the QoS file), nothing registered or unregistered per goal
   auto keyless = [](fdds::DataWriterQos& q) { detail::KeylessLimits(q.resource_limits(), q.history()); };
@@ -255,6 +256,15 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     ++stats_.ignored_samples;
     return;
   }
+  if (part_->secure()) {  // the client id is the sender's certificate CN, not a claim
+    const std::string cn = part_->CommonNameOf(from);
+    if (cn != client) {
+      reject(ReasonCode::kInvalidField, "client_id '" + client_shown + "' is not the CN " +
+                                            (cn.empty() ? std::string("(unknown)") : "'" + cn + "'") +
+                                            " of the certificate its sender authenticated with");
+      return;
+    }
+  }
   bool duplicate = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -295,8 +305,23 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
   rec->client_id = goal.client_id;
   rec->client_participant = from;
   rec->scene_name = goal.spec.scene_name;
+  std::copy(m.owner_digest().begin(), m.owner_digest().end(), rec->owner_digest.begin());
   std::unique_lock<std::mutex> lock(mutex_);
-  const bool slot = running_goals_ < config_.max_concurrent_goals && queue_.empty();
+  const int queued_of_client = QueuedOf(rec->client_id);
+  const bool slot = running_goals_ < config_.max_concurrent_goals && NextStartable() == queue_.end() &&
+                    Startable(rec);
+  if (!slot && config_.max_queued_goals_per_client > 0 && queued_of_client >= config_.max_queued_goals_per_client) {
+    lock.unlock();
+    reject(ReasonCode::kQuota, "quota: client '" + rec->client_id + "' has " + std::to_string(queued_of_client) +
+                                   " goals queued, max_queued_goals_per_client is " +
+                                   std::to_string(config_.max_queued_goals_per_client) +
+                                   (config_.max_running_goals_per_client > 0
+                                        ? " (and " + std::to_string(RunningOf(rec->client_id)) + " running of " +
+                                              "max_running_goals_per_client " +
+                                              std::to_string(config_.max_running_goals_per_client) + ")"
+                                        : std::string()));
+    return;
+  }
   // full: every slot and every queue place taken (a slot freed by a goal that
   // just ended counts as room even before the dispatcher starts the next one)
   if (!slot && running_goals_ + static_cast<int>(queue_.size()) >=
@@ -318,7 +343,8 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     store_->Accepted(rec->id, rec->client_id);
   }
   auto early = early_cancels_.find(rec->id);
-  if (early != early_cancels_.end() && early->second.first == rec->client_id) {
+  if (early != early_cancels_.end() && early->second.client == rec->client_id &&
+      detail::TokenDigest(early->second.token) == rec->owner_digest) {
     early_cancels_.erase(early);
     EndWithoutRun(rec, GoalState::kCanceled, ReasonCode::kNone, "canceled by the client before it arrived");
     Log("goal " + ToString(rec->id) + " from " + rec->client_id + " CANCELED on arrival (its cancel came first)");
@@ -397,18 +423,22 @@ void ExplorationService::Impl::TakeCommands() {
   }
   const auto now = Clock::now();
   for (auto it = early_cancels_.begin(); it != early_cancels_.end();)
-    it = now - it->second.second > std::chrono::seconds(30) ? early_cancels_.erase(it) : std::next(it);
+    it = now - it->second.at > std::chrono::seconds(30) ? early_cancels_.erase(it) : std::next(it);
 }
 
 void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
   const auto kind = static_cast<CommandKind>(m.kind());
   const std::string from = m.client_id().to_string();
-  if (kind == CommandKind::kCancelAll) {
+  detail::Secret secret{};
+  std::copy(m.secret().begin(), m.secret().end(), secret.begin());
+  if (kind == CommandKind::kCancelAll) {  // the caller's own goals: those whose tokens its secret makes
     std::vector<RecordPtr> targets;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       for (auto& [id, rec] : records_)
-        if (rec->client_id == from && !rec->ended) targets.push_back(rec);
+        if (rec->client_id == from && !rec->ended &&
+            detail::TokenDigest(detail::CancelToken(secret, id)) == rec->owner_digest)
+          targets.push_back(rec);
     }
     for (auto& rec : targets) CancelRecord(rec, false);
     return;
@@ -423,7 +453,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
   std::optional<detail::GoalStore::Row> row;
   if (!rec || (rec->ended && kind == CommandKind::kFetch)) row = FindStored(id);
   if (!rec && !row) {
-    if (kind == CommandKind::kCancel) early_cancels_[id] = {from, Clock::now()};
+    if (kind == CommandKind::kCancel) early_cancels_[id] = {from, secret, Clock::now()};
     if (m.instance().to_string() != instance_) return;  // broadcast: answered by the instance that knows it
     GoalStatusInfo st;
     st.id = id;
@@ -435,7 +465,20 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
     Log("command " + std::to_string(m.kind()) + " on unknown goal " + ToString(id) + " REJECTED (unknown_goal)");
     return;
   }
-  if (kind == CommandKind::kCancel && rec && !rec->ended) CancelRecord(rec, false);
+  if (kind == CommandKind::kCancel && rec && !rec->ended) {
+    if (detail::TokenDigest(secret) != rec->owner_digest) {
+      GoalStatusInfo st;
+      st.id = id;
+      st.owner = rec->client_id;
+      st.state = GoalState::kRejected;
+      st.code = ReasonCode::kNotOwner;
+      st.message = "cancel: only the client that sent goal " + ToString(id) + " can cancel it (its cancel token)";
+      PublishReply(st, from);
+      Log("cancel of goal " + ToString(id) + " by " + from + " REJECTED (not_owner)");
+      return;
+    }
+    CancelRecord(rec, false);
+  }
   if (kind == CommandKind::kFetch && row) {
     ServeStored(*row, from, true);
     return;
@@ -499,14 +542,36 @@ void ExplorationService::Impl::ReapAndStart() {
         changed = true;
       }
     }
-    while (running_goals_ < config_.max_concurrent_goals && !queue_.empty()) {
-      RecordPtr rec = queue_.front();
-      queue_.pop_front();
+    while (running_goals_ < config_.max_concurrent_goals) {
+      auto next = NextStartable();
+      if (next == queue_.end()) break;
+      RecordPtr rec = *next;
+      queue_.erase(next);
       StartWorker(rec);
       changed = true;
     }
   }
   if (changed) Announce();
+}
+
+int ExplorationService::Impl::RunningOf(const std::string& client) const {
+  int n = 0;
+  for (const auto& rec : active_) n += rec->client_id == client && !rec->result_published;
+  return n;
+}
+
+int ExplorationService::Impl::QueuedOf(const std::string& client) const {
+  int n = 0;
+  for (const auto& rec : queue_) n += rec->client_id == client;
+  return n;
+}
+
+bool ExplorationService::Impl::Startable(const RecordPtr& rec) const {
+  return config_.max_running_goals_per_client <= 0 || RunningOf(rec->client_id) < config_.max_running_goals_per_client;
+}
+
+std::deque<RecordPtr>::iterator ExplorationService::Impl::NextStartable() {
+  return std::find_if(queue_.begin(), queue_.end(), [this](const RecordPtr& r) { return Startable(r); });
 }
 
 // ended records leave memory after the retention time (or when too many); the

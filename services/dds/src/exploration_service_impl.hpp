@@ -19,6 +19,7 @@
 #include "dds_participant.hpp"
 #include "goal_process.hpp"
 #include "goal_store.hpp"
+#include "ownership.hpp"
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
 #include "service_state.hpp"
@@ -139,7 +140,18 @@ class ExplorationService::Impl {
   std::string instance_;  // random per incarnation: what goals address
   // cancels of goal ids not (yet) known, by the sender: a goal arriving
   // after its own cancel (two topics, no order between them) ends CANCELED
-  std::map<GoalId, std::pair<std::string, Clock::time_point>> early_cancels_;  // dispatcher thread only
+  struct EarlyCancel {
+    std::string client;
+    std::array<std::uint8_t, 16> token{};
+    Clock::time_point at;
+  };
+  std::map<GoalId, EarlyCancel> early_cancels_;  // dispatcher thread only
+  // under mutex_: a client's goals running (started, not ended) and queued
+  int RunningOf(const std::string& client) const;
+  int QueuedOf(const std::string& client) const;
+  bool Startable(const RecordPtr& rec) const;  // its client is under its running quota
+  /// the queued goal to start next (the first whose client is under quota), or end()
+  std::deque<RecordPtr>::iterator NextStartable();
   std::string worker_executable_;  // process isolation: the program and
   std::string worker_config_yaml_;  // the config each worker validates with
 };

@@ -73,6 +73,8 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kServiceLost: return "service_lost";
     case ReasonCode::kUnknownGoal: return "unknown_goal";
     case ReasonCode::kServiceRestart: return "service_restart";
+    case ReasonCode::kNotOwner: return "not_owner";
+    case ReasonCode::kQuota: return "quota";
   }
   return "unknown";
 }

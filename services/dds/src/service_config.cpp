@@ -47,6 +47,10 @@ void ServiceConfig::Validate() const {
   Range(client_lost_policy == "cancel" || client_lost_policy == "keep", "client_lost_policy", "'cancel' or 'keep'");
   Range(std::isfinite(backend_step_timeout_s) && backend_step_timeout_s >= 0.1 && backend_step_timeout_s <= 3600.0,
         "backend_step_timeout_s", "in [0.1, 3600] s");
+  Range(max_running_goals_per_client >= 0 && max_running_goals_per_client <= 64, "max_running_goals_per_client",
+        "in [0, 64] (0: no limit)");
+  Range(max_queued_goals_per_client >= 0 && max_queued_goals_per_client <= 1024, "max_queued_goals_per_client",
+        "in [0, 1024] (0: no limit)");
   Range(std::isfinite(backend_start_timeout_s) && backend_start_timeout_s >= 1.0 && backend_start_timeout_s <= 3600.0,
         "backend_start_timeout_s", "in [1, 3600] s");
 }
@@ -93,6 +97,9 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "worker_executable") c.worker_executable = v.as<std::string>();
       else if (key == "client_lost_policy") c.client_lost_policy = v.as<std::string>();
       else if (key == "state_dir") c.state_dir = v.as<std::string>();
+      else if (key == "max_running_goals_per_client") c.max_running_goals_per_client = v.as<int>();
+      else if (key == "max_queued_goals_per_client") c.max_queued_goals_per_client = v.as<int>();
+      else if (key == "security") c.security_dir = v.as<std::string>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
@@ -132,6 +139,9 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "worker_executable" << YAML::Value << c.worker_executable;
   out << YAML::Key << "client_lost_policy" << YAML::Value << c.client_lost_policy;
   out << YAML::Key << "state_dir" << YAML::Value << c.state_dir;
+  out << YAML::Key << "max_running_goals_per_client" << YAML::Value << c.max_running_goals_per_client;
+  out << YAML::Key << "max_queued_goals_per_client" << YAML::Value << c.max_queued_goals_per_client;
+  out << YAML::Key << "security" << YAML::Value << c.security_dir;
   out << YAML::EndMap;
   return out.c_str();
 }

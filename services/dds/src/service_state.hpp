@@ -19,6 +19,7 @@ struct GoalRecord {
   std::string client_id;
   std::array<std::uint8_t, 12> client_participant{};  ///< who wrote the goal (DDS GUID prefix)
   std::string scene_name;
+  std::array<std::uint8_t, 32> owner_digest{};  ///< SHA-256 of the goal's cancel token (ownership.hpp)
   GoalStatusInfo status;            ///< last published (guarded by the status mutex)
   std::optional<ValidGoal> goal;    ///< while queued
   std::optional<msg::GoalRequest> request;  ///< while queued: the sample, for a worker process

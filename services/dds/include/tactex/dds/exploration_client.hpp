@@ -24,6 +24,10 @@ struct ClientConfig {
   /// [ms] (or disposed: it shut down) while a goal of ours has not ended,
   /// WaitForEnd answers ABORTED service_lost. 500..600000.
   int service_lost_after_ms = 3000;
+  /// DDS Security: this participant's directory from scripts/make_security.sh
+  /// (the service's config names its own); empty: off. With it, client_id
+  /// defaults to the certificate's CN, the only id the service accepts.
+  std::string security_dir;
 };
 
 /// Callbacks run on DDS listener threads; keep them short. Exceptions are
@@ -65,9 +69,9 @@ class ExplorationClient {
   /// 63; mesh_path: 255) or more than 64 parameter overrides, and
   /// std::runtime_error when no instance was seen (or not the configured one).
   GoalId SendGoal(GoalSpec goal);
-  /// Cancels one goal (at its instance when it is ours, else at every
-  /// instance) / every goal of this client. Fire and forget: Command() waits
-  /// for the answer.
+  /// Cancels one goal of this client (at its instance) / every goal of this
+  /// client. Fire and forget: Command() waits for the answer. A goal another
+  /// client sent is not canceled without its token (Command()).
   void Cancel(const GoalId& id);
   void CancelAll();
   /// Sends a command about any goal (this client's or another's) to every
@@ -77,7 +81,15 @@ class ExplorationClient {
   /// answered that it does not know it; nullopt when none answered. kFetch
   /// also makes the goal's result (final, or the partial cloud of a goal cut
   /// by a service restart) come to this client: WaitForResult then has it.
-  std::optional<GoalStatusInfo> Command(const GoalId& id, CommandKind kind, Duration timeout);
+  /// A kCancel proves ownership with the goal's cancel token: this client's
+  /// own for its goals, or `cancel_token` (CancelToken() of the client that
+  /// sent it, 32 hex digits; std::invalid_argument if malformed); without it
+  /// the answer is REJECTED not_owner.
+  std::optional<GoalStatusInfo> Command(const GoalId& id, CommandKind kind, Duration timeout,
+                                        const std::string& cancel_token = {});
+  /// The token that lets another process cancel a goal this client sent
+  /// (only the sender can make it; it appears on no topic before it is used).
+  std::string CancelToken(const GoalId& id) const;
   /// A finished goal's result from whichever instance keeps it (Command
   /// kFetch, then the result); nullopt when unknown, unfinished or not kept.
   std::optional<GoalResult> Fetch(const GoalId& id, Duration timeout);
@@ -101,7 +113,8 @@ class ExplorationClient {
   /// Service instances announced on a domain (waits `listen` for
   /// announcements), by name then instance.
   static std::vector<ServiceDescription> ListServices(int domain_id, Duration listen,
-                                                      const std::string& qos_profile_file = {});
+                                                      const std::string& qos_profile_file = {},
+                                                      const std::string& security_dir = {});
 
  private:
   class Impl;

@@ -39,6 +39,8 @@ enum class ReasonCode : std::uint8_t {
   kServiceLost,     ///< client side: the service stopped announcing itself while the goal ran
   kUnknownGoal,     ///< a cancel named a goal id the service does not know (REJECTED)
   kServiceRestart,  ///< the service restarted while the goal was queued or running (never run again)
+  kNotOwner,        ///< a cancel not proven to come from the goal's sender (REJECTED reply)
+  kQuota,           ///< the client's quota of running or queued goals is used up
 };
 
 /// What a GoalCommand asks (wire values).

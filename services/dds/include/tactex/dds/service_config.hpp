@@ -63,6 +63,19 @@ struct ServiceConfig {
   /// stopped ends ABORTED service_restart. Empty: off (tactex-server defaults
   /// to $XDG_STATE_HOME/tactex, else ~/.local/state/tactex).
   std::string state_dir;
+  /// Quotas per client id: goals of one client running at once, 0..64, and
+  /// waiting, 0..1024; 0 = no limit beyond the service's. A goal over a quota
+  /// is REJECTED quota, the limit named; a client at its running quota waits
+  /// in the queue while others' goals start.
+  int max_running_goals_per_client = 0;
+  int max_queued_goals_per_client = 0;
+  /// DDS Security: a directory made by scripts/make_security.sh for this
+  /// participant (identity_ca.pem, permissions_ca.pem, cert.pem, key.pem,
+  /// governance.p7s, permissions.p7s): authentication (builtin.PKI-DH),
+  /// access control (builtin.Access-Permissions), encryption
+  /// (builtin.AES-GCM-GMAC), and each goal's client id must be its sender's
+  /// certificate CN. Empty: off, and anyone on the domain can join.
+  std::string security_dir;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };
