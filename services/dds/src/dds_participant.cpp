@@ -1,6 +1,8 @@
 #include "dds_participant.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -213,6 +215,41 @@ void Participant::MakePrivate(fdds::DomainParticipantQos& qos) {
 
 namespace {
 
+// Fast DDS's shared-memory transport leaves its files in /dev/shm when a
+// process dies without closing them (kill -9, a crash): a 32 MiB segment per
+// participant (the profile's segment_size) and its ports, held in RAM by the
+// tmpfs until removed. Each segment fastrtps_<16 hex> and port
+// fastrtps_port<N> has a lock file (_el, or _sl for a port) that its owner
+// holds locked while it lives; a lock file nobody holds marks a zombie.
+// Files younger than 10 s are left alone (an owner may be creating them).
+void RemoveZombieShm() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir("/dev/shm");
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind("fastrtps_", 0) != 0 || name.size() < 4) continue;
+    const std::string suffix = name.substr(name.size() - 3);
+    if (suffix != "_el" && suffix != "_sl") continue;
+    const std::string base = name.substr(0, name.size() - 3);
+    const bool port = base.rfind("fastrtps_port", 0) == 0;
+    if (!port && base.size() != std::string("fastrtps_").size() + 16) continue;
+    std::error_code tec;
+    const auto t = fs::last_write_time(it->path(), tec);
+    if (tec || now - t < std::chrono::seconds(10)) continue;
+    const int fd = ::open(it->path().c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    const bool zombie = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (zombie) {
+      fs::remove(dir / base, tec);
+      if (port) fs::remove(dir / ("sem." + base + "_mutex"), tec);
+      fs::remove(it->path(), tec);
+    }
+    ::close(fd);
+  }
+}
+
 // DDS Security's builtin plugins, configured from a make_security.sh directory
 void AddSecurity(const std::string& dir, fdds::DomainParticipantQos& qos) {
   auto file = [&](const char* f) {
@@ -251,6 +288,8 @@ Participant::Participant(int domain_id, const std::string& qos_file, const std::
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
   if (priv) MakePrivate(qos);
+  static std::once_flag shm_once;  // shared memory in use: clear what dead processes left
+  if (!priv) std::call_once(shm_once, RemoveZombieShm);
   if (!security_dir.empty()) {
     AddSecurity(security_dir, qos);
     secure_ = true;
