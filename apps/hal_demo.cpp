@@ -29,9 +29,8 @@ int main(int argc, char** argv) {
     sphere.radius = 0.03;
     const int index = hand->FindRcp("index_tip");
     sphere.X_WO.translation() = kin.RcpPosition(home, index) + Eigen::Vector3d(0.05, 0, -0.01);
-    cfg.object = sphere;
     cfg.options_yaml = "time_scale: 0";
-    for (Status s : {hw.Configure(cfg), hw.Activate()}) {
+    for (Status s : {hw.SetObject(sphere), hw.Configure(cfg), hw.Activate()}) {
       if (!s.ok()) { std::fprintf(stderr, "error: %s\n", s.ToString().c_str()); return 1; }
     }
     std::printf("backend '%s' active (native cartesian: %s)\n", hw.backend_name().c_str(),

@@ -146,6 +146,21 @@ Status HardwareHandle::Advance() {
 
 double HardwareHandle::Now() const { return loaded_.backend->Now(); }
 
-const GroundTruthInterface* HardwareHandle::ground_truth() const { return loaded_.backend->ground_truth(); }
+SceneInterface* HardwareHandle::scene() { return loaded_.backend->scene(); }
+
+Status HardwareHandle::SetObject(const std::optional<ObjectSpec>& object) {
+  if (state_ == State::kActive) return Status::WrongState("SetObject while active: deactivate first");
+  SceneInterface* s = loaded_.backend->scene();
+  if (!s) {
+    if (!object) return Status::Ok();
+    return Status::Unsupported("backend '" + name_ + "' hosts no scene object");
+  }
+  return s->SetObject(object);
+}
+
+const GroundTruthInterface* HardwareHandle::ground_truth() const {
+  const SceneInterface* s = loaded_.backend->scene();
+  return s ? s->ground_truth() : nullptr;
+}
 
 }  // namespace tactex::hal

@@ -20,26 +20,39 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-class StubBackend final : public Backend, public JointInterface, public TactileInterface {
+class StubBackend final : public Backend, public JointInterface, public TactileInterface, public SceneInterface {
  public:
   std::string name() const override { return "stub"; }
+
+  // the virtual object: analytic shapes only
+  std::vector<ObjectSpec::Kind> SupportedKinds() const override {
+    return {ObjectSpec::Kind::kSphere, ObjectSpec::Kind::kCylinder, ObjectSpec::Kind::kBox, ObjectSpec::Kind::kCapsule};
+  }
+  Status SetObject(const std::optional<ObjectSpec>& object) override {
+    if (object) {
+      if (object->kind == ObjectSpec::Kind::kMesh)
+        return Status::Unsupported("stub backend: virtual object kind 'mesh' is not supported (sphere, box, cylinder, capsule)");
+      try {
+        object->Validate();
+      } catch (const std::invalid_argument& e) {
+        return Status::InvalidArgument(e.what());
+      }
+    }
+    next_object_ = object;
+    return Status::Ok();
+  }
+  SceneInterface* scene() override { return this; }
 
   Status OnConfigure(const BackendConfig& config) override {
     try {
       options_ = ParseStubOptions(config.options_yaml);
       options_.Validate(config.control_period_s);
-      if (config.object) {
-        config.object->Validate();
-        if (config.object->kind == ObjectSpec::Kind::kMesh) {
-          return Status::Unsupported("stub backend: virtual object kind 'mesh' is not supported (sphere, box, cylinder, capsule)");
-        }
-      }
     } catch (const std::invalid_argument& e) {
       return Status::InvalidArgument(e.what());
     }
     hand_ = config.hand;
     kin_ = std::make_unique<Kinematics>(hand_);
-    object_ = config.object;
+    object_ = next_object_;
     // the virtual object's exact surface, for evaluation only
     truth_ = object_ ? std::make_unique<AnalyticGroundTruth>(*object_) : nullptr;
     period_ = config.control_period_s;
@@ -156,7 +169,7 @@ class StubBackend final : public Backend, public JointInterface, public TactileI
   StubOptions options_;
   std::shared_ptr<const HandDescription> hand_;
   std::unique_ptr<Kinematics> kin_;
-  std::optional<ObjectSpec> object_;
+  std::optional<ObjectSpec> object_, next_object_;  // configured; set for the next Configure
   std::unique_ptr<AnalyticGroundTruth> truth_;
   double period_ = 0.04;
   Eigen::VectorXd q_, qd_, target_;

@@ -51,9 +51,8 @@ std::unique_ptr<sim::SimBackend> Setup(hal::ObjectSpec object, const std::string
   auto b = std::make_unique<sim::SimBackend>();
   hal::BackendConfig c;
   c.hand = Hand();
-  c.object = object;
   c.options_yaml = options;
-  if (!b->OnConfigure(c).ok() || !b->OnActivate().ok()) return nullptr;
+  if (!b->SetObject(object).ok() || !b->OnConfigure(c).ok() || !b->OnActivate().ok()) return nullptr;
   const Eigen::Vector3d centre = object.X_WO.translation();
   for (int k = 0; k < 150; ++k) {
     b->WriteCartesian(PressOnto(*b, centre, 0.05));

@@ -14,11 +14,21 @@ hal::Status SimBackend::Guarded(F&& f) {
   }
 }
 
+std::vector<hal::ObjectSpec::Kind> SimBackend::SupportedKinds() const {
+  using K = hal::ObjectSpec::Kind;
+  return {K::kSphere, K::kCylinder, K::kBox, K::kCapsule, K::kMesh};
+}
+
+hal::Status SimBackend::SetObject(const std::optional<hal::ObjectSpec>& object) {
+  next_object_ = object;
+  return hal::Status::Ok();
+}
+
 hal::Status SimBackend::OnConfigure(const hal::BackendConfig& config) {
   try {
     if (!config.hand) return hal::Status::InvalidArgument("BackendConfig.hand is required");
     SimParams params = SimParams::FromYaml(config.options_yaml);
-    auto object = config.object ? std::make_shared<const ObjectModel>(*config.object) : nullptr;
+    auto object = next_object_ ? std::make_shared<const ObjectModel>(*next_object_) : nullptr;
     auto world = std::make_unique<SimWorld>(config.hand, object, params, config.control_period_s);
     PadSensorModel sensor(*config.hand, params);
     // commit only once everything was built

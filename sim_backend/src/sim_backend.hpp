@@ -19,7 +19,8 @@ namespace tactex::sim {
 class SimBackend final : public hal::Backend,
                          public hal::JointInterface,
                          public hal::TactileInterface,
-                         public hal::CartesianInterface {
+                         public hal::CartesianInterface,
+                         public hal::SceneInterface {
  public:
   std::string name() const override { return "sim"; }
   hal::Status OnConfigure(const hal::BackendConfig& config) override;
@@ -31,6 +32,11 @@ class SimBackend final : public hal::Backend,
   hal::JointInterface* joints() override { return this; }
   hal::TactileInterface* pads() override { return this; }
   hal::CartesianInterface* cartesian() override { return this; }
+  hal::SceneInterface* scene() override { return this; }
+  /// Every kind: analytic shapes as ODE primitives, meshes as trimeshes.
+  std::vector<hal::ObjectSpec::Kind> SupportedKinds() const override;
+  /// Checked (and a mesh loaded) at the next OnConfigure.
+  hal::Status SetObject(const std::optional<hal::ObjectSpec>& object) override;
   const hal::GroundTruthInterface* ground_truth() const override { return object_.get(); }
 
   hal::Status ReadJoints(hal::JointState* out) override;
@@ -48,6 +54,7 @@ class SimBackend final : public hal::Backend,
 
   std::shared_ptr<const hal::HandDescription> hand_;
   std::shared_ptr<const ObjectModel> object_;
+  std::optional<hal::ObjectSpec> next_object_;
   std::unique_ptr<SimWorld> world_;
   std::optional<PadSensorModel> sensor_;
   std::vector<hal::PadReading> readings_;

@@ -57,7 +57,7 @@ class StubExploration : public ::testing::Test {
     hw_ = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("stub"));
     hal::BackendConfig cfg;
     cfg.hand = hand_;
-    cfg.object = object_;
+    ASSERT_TRUE(hw_->SetObject(object_).ok());
     cfg.options_yaml = "time_scale: 0\n";
     ASSERT_TRUE(hw_->Configure(cfg).ok());
     ASSERT_TRUE(hw_->Activate().ok());
@@ -355,7 +355,7 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
     auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
     hal::BackendConfig cfg;
     cfg.hand = Hand();
-    cfg.object = c.object;
+    ASSERT_TRUE(hw->SetObject(c.object).ok());
     ASSERT_TRUE(hw->Configure(cfg).ok());
     ASSERT_TRUE(hw->Activate().ok());
     ExplorationParams params;
@@ -405,7 +405,7 @@ TEST_P(LargeReconfiguration, ReturnsToTheStartWithoutAFault) {
   o.kind = hal::ObjectSpec::Kind::kSphere;
   o.radius = 0.032;
   o.X_WO.translation() = Eigen::Vector3d(0.37, 0.0, 0.28);  // scene sphere_r32_close
-  cfg.object = o;
+  ASSERT_TRUE(hw->SetObject(o).ok());
   ASSERT_TRUE(hw->Configure(cfg).ok());
   ASSERT_TRUE(hw->Activate().ok());
   ExplorationParams p;

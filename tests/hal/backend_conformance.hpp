@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -30,23 +31,24 @@ class BackendConformance : public ::testing::TestWithParam<ConformanceCase> {
     ASSERT_GE(index_, 0);
   }
 
-  // a sphere 2 cm ahead of the index fingertip (home pose) along +x
-  BackendConfig Config(bool with_object = true) const {
+  BackendConfig Config() const {
     BackendConfig c;
     c.hand = hand_;
     c.options_yaml = GetParam().options_yaml;
-    if (with_object) {
-      ObjectSpec s;
-      s.radius = 0.03;
-      const Eigen::Vector3d tip = kin_->RcpPosition(kin_->Forward(hand_->home_q()), index_);
-      s.X_WO.translation() = tip + Eigen::Vector3d(0.02 + 0.03 + 0.008, 0.0, 0.0);
-      c.object = s;
-    }
     return c;
+  }
+  // a sphere 2 cm ahead of the index fingertip (home pose) along +x
+  ObjectSpec Sphere() const {
+    ObjectSpec s;
+    s.radius = 0.03;
+    const Eigen::Vector3d tip = kin_->RcpPosition(kin_->Forward(hand_->home_q()), index_);
+    s.X_WO.translation() = tip + Eigen::Vector3d(0.02 + 0.03 + 0.008, 0.0, 0.0);
+    return s;
   }
 
   void Start(bool with_object = true) {
-    ASSERT_TRUE(hw_->Configure(Config(with_object)).ok());
+    ASSERT_TRUE(hw_->SetObject(with_object ? std::optional<ObjectSpec>(Sphere()) : std::nullopt).ok());
+    ASSERT_TRUE(hw_->Configure(Config()).ok());
     ASSERT_TRUE(hw_->Activate().ok());
   }
 
@@ -146,7 +148,7 @@ TEST_P(BackendConformance, CartesianCommandMovesRcpInCommandedDirection) {
 
 TEST_P(BackendConformance, PadTouchingObjectReportsPointOnItsSurface) {
   Start();
-  const ObjectSpec sphere = *Config().object;
+  const ObjectSpec sphere = Sphere();
   const int pad = hand_->rcps()[index_].pad;
   std::vector<PadReading> pads;
   ASSERT_TRUE(hw_->ReadPads(&pads).ok());
@@ -168,6 +170,35 @@ TEST_P(BackendConformance, PadTouchingObjectReportsPointOnItsSurface) {
       EXPECT_FALSE(pads[i].in_contact) << hand_->pads()[i].name;
     }
   }
+}
+
+// the scene capability's kinds are what SetObject accepts; an object kind the
+// backend does not build is refused before any configuration, with the kind named
+TEST_P(BackendConformance, SceneKindsAreWhatSetObjectAccepts) {
+  SceneInterface* scene = hw_->scene();
+  ASSERT_NE(scene, nullptr) << "every shipped backend hosts an object";
+  const std::vector<ObjectSpec::Kind> kinds = scene->SupportedKinds();
+  EXPECT_FALSE(kinds.empty());
+  for (ObjectSpec::Kind k : {ObjectSpec::Kind::kSphere, ObjectSpec::Kind::kCylinder, ObjectSpec::Kind::kBox,
+                             ObjectSpec::Kind::kCapsule, ObjectSpec::Kind::kMesh}) {
+    ObjectSpec o = Sphere();
+    o.kind = k;
+    if (k == ObjectSpec::Kind::kMesh) o.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
+    const bool supported = std::find(kinds.begin(), kinds.end(), k) != kinds.end();
+    const Status st = hw_->SetObject(o);
+    if (supported) {
+      EXPECT_TRUE(st.ok()) << ObjectKindName(k) << ": " << st.ToString();
+    } else {
+      EXPECT_EQ(st.code(), Status::Code::kUnsupported) << ObjectKindName(k);
+      EXPECT_NE(st.message().find(ObjectKindName(k)), std::string::npos) << st.message();
+    }
+  }
+  ASSERT_TRUE(hw_->SetObject(Sphere()).ok());
+  ASSERT_TRUE(hw_->Configure(Config()).ok());
+  ASSERT_TRUE(hw_->Activate().ok());
+  EXPECT_EQ(hw_->SetObject(Sphere()).code(), Status::Code::kWrongState) << "not while active";
+  ASSERT_NE(hw_->ground_truth(), nullptr);
+  EXPECT_NEAR(hw_->ground_truth()->DistanceToSurface(Sphere().X_WO.translation()), Sphere().radius, 1e-9);
 }
 
 }  // namespace tactex::hal::testing

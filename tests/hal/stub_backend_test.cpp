@@ -17,7 +17,8 @@ class StubBackendTest : public ::testing::Test {
     BackendConfig c;
     c.hand = hand_;
     c.options_yaml = yaml;
-    c.object = object;
+    const Status set = hw_.SetObject(object);
+    if (!set.ok()) return set;
     return hw_.Configure(c);
   }
 

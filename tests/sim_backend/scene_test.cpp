@@ -41,7 +41,7 @@ TEST(Scenes, EveryPaperSceneBuildsInTheSimulation) {
   for (const auto& n : ListScenes()) {
     Scene s = LoadScene(n);
     sim::SimBackend b;
-    hal::Status st = b.OnConfigure(sim::test::Config(s.object));
+    hal::Status st = sim::test::Configure(b, sim::test::Config(s.object));
     EXPECT_TRUE(st.ok()) << n << ": " << st.ToString();
   }
 }

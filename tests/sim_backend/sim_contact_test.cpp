@@ -25,7 +25,7 @@ Eigen::Matrix3d Rot(double angle, const Eigen::Vector3d& axis) { return Eigen::A
 Case Place(const char* name, hal::ObjectSpec o, double top, const Eigen::Matrix3d& R) {
   const auto& hand = *test::Hand();
   SimBackend probe;
-  EXPECT_TRUE(probe.OnConfigure(test::Config(std::nullopt)).ok());
+  EXPECT_TRUE(test::Configure(probe, test::Config(std::nullopt)).ok());
   const int pad = hand.rcps()[hand.FindRcp("index_tip")].pad;
   const Eigen::Vector3d tip = probe.world()->RcpPosition(hand.FindRcp("index_tip"));
   const double r_pad = hand.pads()[pad].shape.radius;
@@ -86,7 +86,7 @@ TEST_P(FingertipPush, ContactsLieOnTheTrueSurfaceAndOtherPadsStaySilent) {
   const Case c = Cases()[GetParam()];
   SCOPED_TRACE(c.name);
   SimBackend gt_backend;
-  ASSERT_TRUE(gt_backend.OnConfigure(test::Config(c.object)).ok());
+  ASSERT_TRUE(test::Configure(gt_backend, test::Config(c.object)).ok());
   const hal::GroundTruthInterface& gt = *gt_backend.ground_truth();
   const auto& hand = *test::Hand();
   const int index_pad = hand.FindPad("index_pad");

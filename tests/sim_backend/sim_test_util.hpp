@@ -3,6 +3,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,12 +21,27 @@ inline std::shared_ptr<const hal::HandDescription> Hand() {
   return hand;
 }
 
-inline hal::BackendConfig Config(std::optional<hal::ObjectSpec> object, const std::string& options = "") {
-  hal::BackendConfig c;
-  c.hand = Hand();
+/// A backend configuration and the scene object it is configured with.
+struct Setup {
+  hal::BackendConfig config;
+  std::optional<hal::ObjectSpec> object;
+};
+
+inline Setup Config(std::optional<hal::ObjectSpec> object, const std::string& options = "") {
+  Setup c;
+  c.config.hand = Hand();
   c.object = std::move(object);
-  c.options_yaml = options;
+  c.config.options_yaml = options;
   return c;
+}
+
+/// Sets the object, then configures (a SimBackend or a HardwareHandle).
+template <class B>
+hal::Status Configure(B& b, const Setup& c) {
+  hal::Status s = b.SetObject(c.object);
+  if (!s.ok()) return s;
+  if constexpr (std::is_same_v<B, SimBackend>) return b.OnConfigure(c.config);
+  else return b.Configure(c.config);
 }
 
 inline Eigen::Isometry3d At(const Eigen::Vector3d& p, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
@@ -44,9 +60,9 @@ inline hal::ObjectSpec Sphere(const Eigen::Vector3d& p, double r) {
 }
 
 /// A configured and activated backend; fails the test if that fails.
-inline std::unique_ptr<SimBackend> Make(const hal::BackendConfig& c) {
+inline std::unique_ptr<SimBackend> Make(const Setup& c) {
   auto b = std::make_unique<SimBackend>();
-  hal::Status s = b->OnConfigure(c);
+  hal::Status s = Configure(*b, c);
   EXPECT_TRUE(s.ok()) << s.ToString();
   if (!s.ok()) return nullptr;
   EXPECT_TRUE(b->OnActivate().ok());

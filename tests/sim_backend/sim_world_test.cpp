@@ -84,7 +84,7 @@ TEST(SimWorld, ADivergingBodyIsAFaultNamingItAndTheProcessGoesOn) {
   // refuses to go on until re-configured
   EXPECT_EQ(b->Advance().code(), hal::Status::Code::kFault);
   EXPECT_EQ(b->WriteCartesian({}).code(), hal::Status::Code::kFault);
-  ASSERT_TRUE(b->OnConfigure(test::Config(std::nullopt)).ok());
+  ASSERT_TRUE(test::Configure(*b, test::Config(std::nullopt)).ok());
   ASSERT_TRUE(b->OnActivate().ok());
   EXPECT_TRUE(test::Run(*b, 3).ok());
 }
@@ -124,7 +124,7 @@ TEST(SimWorld, AnOdeAssertionInAStepIsAFaultNotAnAbort) {
 
 std::string ConfigureError(const hal::ObjectSpec& o, const std::string& options = "") {
   SimBackend b;
-  hal::Status s = b.OnConfigure(test::Config(o, options));
+  hal::Status s = test::Configure(b, test::Config(o, options));
   EXPECT_EQ(s.code(), hal::Status::Code::kInvalidArgument) << s.ToString();
   return s.message();
 }
@@ -133,7 +133,7 @@ TEST(SimWorld, BadScenesAreRefusedNamingTheField) {
   hal::ObjectSpec o = test::Sphere({0.4, -0.2, 0.2}, 0.05);
   {
     SimBackend b;
-    EXPECT_TRUE(b.OnConfigure(test::Config(o)).ok());
+    EXPECT_TRUE(test::Configure(b, test::Config(o)).ok());
   }
   hal::ObjectSpec bad = o;
   bad.radius = -0.01;
@@ -147,7 +147,7 @@ TEST(SimWorld, BadScenesAreRefusedNamingTheField) {
   EXPECT_NE(ConfigureError(bad).find("mesh_path"), std::string::npos);
   // an object where the index finger already is
   SimBackend probe;
-  ASSERT_TRUE(probe.OnConfigure(test::Config(std::nullopt)).ok());
+  ASSERT_TRUE(test::Configure(probe, test::Config(std::nullopt)).ok());
   bad = test::Sphere(probe.world()->RcpPosition(test::Hand()->FindRcp("index_tip")), 0.02);
   const std::string msg = ConfigureError(bad);
   EXPECT_NE(msg.find("object.pose: the object intersects link '"), std::string::npos) << msg;
@@ -197,7 +197,7 @@ TEST(SimWorld, SeveralWorldsInOneProcessDoNotDisturbEachOther) {
 TEST(SimWorld, LoadsByNameThroughThePluginLoader) {
   hal::HardwareHandle hw(hal::PluginLoader({TACTEX_PLUGIN_BUILD_DIR}).Load("sim"));
   EXPECT_EQ(hw.backend_name(), "sim");
-  ASSERT_TRUE(hw.Configure(test::Config(test::Sphere({0.4, -0.2, 0.2}, 0.05))).ok());
+  ASSERT_TRUE(test::Configure(hw, test::Config(test::Sphere({0.4, -0.2, 0.2}, 0.05))).ok());
   EXPECT_TRUE(hw.has_native_cartesian());
   ASSERT_NE(hw.ground_truth(), nullptr);
   EXPECT_NEAR(hw.ground_truth()->DistanceToSurface({0.4, -0.2, 0.3}), 0.05, 1e-12);

@@ -34,26 +34,18 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   }
 }
 
-// which object kinds the backend builds: configure a throwaway instance per kind
+// what the backend builds (its scene capability's kinds, none without one),
+// and that it accepts its options: one configuration, no object
 void ExplorationService::Impl::ProbeBackend() {
-  limits_.supported_kinds.clear();
-  for (int k = 0; k <= 4; ++k) {
-    hal::HardwareHandle hw(loader_.Load(config_.backend));
-    hal::BackendConfig cfg;
-    cfg.hand = hand_;
-    hal::ObjectSpec o;
-    o.kind = static_cast<hal::ObjectSpec::Kind>(k);
-    o.X_WO.translation() = Eigen::Vector3d(2.0, 2.0, 2.0);
-    if (o.kind == hal::ObjectSpec::Kind::kMesh) o.mesh_path = "/nonexistent/probe.obj";
-    cfg.object = o;
-    cfg.control_period_s = config_.control_period_s;
-    cfg.options_yaml = config_.backend_options_yaml;
-    const hal::Status st = hw.Configure(cfg);
-    if (st.code() != hal::Status::Code::kUnsupported) limits_.supported_kinds.push_back(o.kind);
-    if (st.ok()) hw.Deactivate();
-    if (!st.ok() && st.code() != hal::Status::Code::kUnsupported && o.kind == hal::ObjectSpec::Kind::kSphere)
-      throw std::runtime_error("backend '" + config_.backend + "' rejects its configuration: " + st.ToString());
-  }
+  hal::HardwareHandle hw(loader_.Load(config_.backend));
+  limits_.supported_kinds = hw.scene() ? hw.scene()->SupportedKinds() : std::vector<hal::ObjectSpec::Kind>{};
+  hal::BackendConfig cfg;
+  cfg.hand = hand_;
+  cfg.control_period_s = config_.control_period_s;
+  cfg.options_yaml = config_.backend_options_yaml;
+  const hal::Status st = hw.Configure(cfg);
+  if (!st.ok())
+    throw std::runtime_error("backend '" + config_.backend + "' rejects its configuration: " + st.ToString());
 }
 
 void ExplorationService::Impl::CreateEndpoints() {

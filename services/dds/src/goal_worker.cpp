@@ -116,10 +116,10 @@ GoalResult GoalWorker::Execute() {
   hal::HardwareHandle hw(env_.loader->Load(env_.backend));
   hal::BackendConfig cfg;
   cfg.hand = env_.hand;
-  cfg.object = goal_.spec.object;
   cfg.control_period_s = env_.control_period_s;
   cfg.options_yaml = env_.backend_options_yaml;
-  hal::Status st = hw.Configure(cfg);
+  hal::Status st = hw.SetObject(goal_.spec.object);
+  if (st.ok()) st = hw.Configure(cfg);
   if (!st.ok()) {
     const ReasonCode c = st.code() == hal::Status::Code::kUnsupported ? ReasonCode::kUnsupported
                                                                        : ReasonCode::kBackendFault;

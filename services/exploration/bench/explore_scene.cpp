@@ -202,10 +202,10 @@ int main(int argc, char** argv) {
   hw.EnableAdvanceTiming(true);
   hal::BackendConfig cfg;
   cfg.hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
-  cfg.object = scene.object;
   if (backend == "stub") cfg.options_yaml = "time_scale: 0\n";
   if (const char* o = std::getenv("TACTEX_SIM_OPTIONS")) cfg.options_yaml = o;
-  hal::Status up = hw.Configure(cfg);
+  hal::Status up = hw.SetObject(scene.object);
+  if (up.ok()) up = hw.Configure(cfg);
   if (up.ok()) up = hw.Activate();
   if (!up.ok()) {
     std::fprintf(stderr, "%s backend: %s\n", backend.c_str(), up.ToString().c_str());

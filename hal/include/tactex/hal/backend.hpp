@@ -1,12 +1,10 @@
 #pragma once
 
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "tactex/hal/hand_description.hpp"
 #include "tactex/hal/interfaces.hpp"
-#include "tactex/hal/object_spec.hpp"
 #include "tactex/hal/status.hpp"
 
 namespace tactex::hal {
@@ -15,9 +13,6 @@ namespace tactex::hal {
 /// YAML text and are parsed (and validated) by the backend itself.
 struct BackendConfig {
   std::shared_ptr<const HandDescription> hand;  ///< required
-  /// The object in front of the hand: the simulation builds it, the stub
-  /// uses it as its virtual object; a real hand ignores it.
-  std::optional<ObjectSpec> object;
   double control_period_s = 0.04;  ///< paper's T [s]
   std::string options_yaml;        ///< backend-specific options
 };
@@ -44,11 +39,12 @@ class Backend {
   virtual JointInterface* joints() = 0;
   virtual TactileInterface* pads() = 0;
   virtual CartesianInterface* cartesian() { return nullptr; }
-  virtual const GroundTruthInterface* ground_truth() const { return nullptr; }
+  /// The object in front of the hand, for backends that host one.
+  virtual SceneInterface* scene() { return nullptr; }
 };
 
 /// Bumped whenever Backend or the structs above change layout.
-inline constexpr unsigned kHalAbiVersion = 1;
+inline constexpr unsigned kHalAbiVersion = 2;
 
 }  // namespace tactex::hal
 

@@ -58,7 +58,12 @@ class HardwareHandle final {
   /// For supervisors (a watchdog's heartbeat); empty: none.
   void SetAdvanceCallback(std::function<void(long)> cb) { on_advance_ = std::move(cb); }
 
-  /// Ground truth if the backend has one (simulation); never for control.
+  /// The backend's scene capability (simulation, stub), nullptr if none.
+  SceneInterface* scene();
+  /// Sets the object the next Configure builds (SceneInterface::SetObject);
+  /// kUnsupported when the backend hosts no objects. Not while active.
+  Status SetObject(const std::optional<ObjectSpec>& object);
+  /// Ground truth if the backend's scene has one (simulation); never for control.
   const GroundTruthInterface* ground_truth() const;
   const HandDescription& hand() const { return *hand_; }
   const Kinematics& kinematics() const { return *kinematics_; }

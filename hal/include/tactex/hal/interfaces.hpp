@@ -1,10 +1,12 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "tactex/hal/object_spec.hpp"
 #include "tactex/hal/status.hpp"
 
 namespace tactex::hal {
@@ -89,6 +91,23 @@ class GroundTruthInterface {
   virtual double DistanceToSurface(const Eigen::Vector3d& p_W) const = 0;
   /// n points uniformly distributed over the surface (seeded).
   virtual std::vector<Eigen::Vector3d> SampleSurface(int n, unsigned seed) const = 0;
+};
+
+/// Optional capability of a backend that hosts an object in front of the
+/// hand: a simulation builds it, the stub feels a virtual one; a real hand
+/// has none (its object is simply there). The object is set before
+/// Configure, which builds it.
+class SceneInterface {
+ public:
+  virtual ~SceneInterface() = default;
+  /// The object kinds SetObject accepts; valid before any Configure.
+  virtual std::vector<ObjectSpec::Kind> SupportedKinds() const = 0;
+  /// The object the next Configure builds (nullopt: none). kUnsupported for
+  /// a kind outside SupportedKinds(); a bad spec is kInvalidArgument here
+  /// or at the next Configure (a mesh file is read there).
+  virtual Status SetObject(const std::optional<ObjectSpec>& object) = 0;
+  /// Evaluation-only ground truth of the configured object; nullptr if none.
+  virtual const GroundTruthInterface* ground_truth() const = 0;
 };
 
 }  // namespace tactex::hal
