@@ -116,6 +116,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     if (eq == std::string::npos) throw std::invalid_argument("--param wants NAME=VALUE, got '" + p + "'");
     goal.params.emplace_back(p.substr(0, eq), std::stod(p.substr(eq + 1)));
   }
+  // from here a Ctrl-C is ours: before the goal is sent it ends the run, after it cancels
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   Common conn = c;
   std::unique_ptr<dds::ExplorationService> service;
   if (local) {
@@ -166,7 +169,11 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   dds::ClientConfig cc = conn.Client();
   if (!local) cc.instance = conn.instance;
   dds::ExplorationClient client(cc, cb);
-  if (!client.WaitForService(std::chrono::milliseconds(local ? 20000 : 10000))) {
+  // in slices, so a Ctrl-C while the service is looked for ends at once
+  bool found = false;
+  for (int waited = 0; !found && !g_interrupted && waited < (local ? 20000 : 10000); waited += 200)
+    found = client.WaitForService(200ms);
+  if (!found && !g_interrupted) {
     const auto seen = client.SeenServices();
     if (!cc.instance.empty() && std::find(seen.begin(), seen.end(), conn.service) != seen.end()) {
       std::cerr << "no instance '" << cc.instance << "' of service '" << conn.service << "' on domain " << conn.domain
@@ -181,11 +188,13 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     std::cerr << ")\n";
     return 2;
   }
+  if (g_interrupted) {  // Ctrl-C while connecting: nothing was sent
+    std::cerr << "interrupted before the goal was sent\n";
+    return 130;
+  }
   client.SendGoal(goal);
   std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' instance " << client.InstanceOf(id)
             << " (client " << client.client_id() << ", cancel token " << client.CancelToken(id) << ")\n";
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   // after a Ctrl-C: the cancel's answer and the result within this, else partial outputs
   constexpr auto kCancelWait = 1500ms;

@@ -8,6 +8,18 @@
 
 namespace tactex::hal {
 namespace {
+// a plugin's exception never crosses the handle: it is the backend's fault
+template <class F>
+Status Barrier(const std::string& backend, const char* call, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return Status::Fault("backend '" + backend + "' threw in " + call + ": " + e.what());
+  } catch (...) {
+    return Status::Fault("backend '" + backend + "' threw in " + call);
+  }
+}
+
 double ThreadCpuSeconds() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -31,7 +43,8 @@ HardwareHandle::HardwareHandle(LoadedBackend loaded) : loaded_(std::move(loaded)
 }
 
 HardwareHandle::~HardwareHandle() {
-  if (state_ == State::kActive || state_ == State::kFault) loaded_.backend->OnDeactivate();
+  if (state_ == State::kActive || state_ == State::kFault)
+    Barrier(name_, "OnDeactivate", [&] { return loaded_.backend->OnDeactivate(); });
   ik_.reset();
   // the backend must die before its library is unloaded
   loaded_.backend.reset();
@@ -53,14 +66,17 @@ Status HardwareHandle::Track(Status s) {
 Status HardwareHandle::Configure(const BackendConfig& config) {
   if (state_ != State::kUnconfigured && state_ != State::kInactive) return Require(State::kUnconfigured, "Configure");
   if (!config.hand) return Status::InvalidArgument("BackendConfig.hand is null");
-  Status s = loaded_.backend->OnConfigure(config);
-  if (!s.ok()) return s;
-  hand_ = config.hand;
-  kinematics_ = std::make_unique<Kinematics>(hand_);
   if (!loaded_.backend->joints() || !loaded_.backend->pads()) {
     return Status::Unsupported("backend '" + name_ + "' provides no joint or tactile interface");
   }
+  // from here a failure leaves the handle unconfigured: whatever the backend
+  // kept of an earlier configuration is not to be used
+  state_ = State::kUnconfigured;
   ik_.reset();
+  Status s = Barrier(name_, "OnConfigure", [&] { return loaded_.backend->OnConfigure(config); });
+  if (!s.ok()) return s;
+  hand_ = config.hand;
+  kinematics_ = std::make_unique<Kinematics>(hand_);
   timing_ = AdvanceTiming{};
   if (!loaded_.backend->cartesian()) {
     DifferentialIkParams p;
@@ -73,7 +89,7 @@ Status HardwareHandle::Configure(const BackendConfig& config) {
 
 Status HardwareHandle::Activate() {
   if (Status s = Require(State::kInactive, "Activate"); !s.ok()) return s;
-  Status s = loaded_.backend->OnActivate();
+  Status s = Barrier(name_, "OnActivate", [&] { return loaded_.backend->OnActivate(); });
   if (s.ok()) state_ = State::kActive;
   advance_calls_ = 0;
   return Track(s);
@@ -81,14 +97,15 @@ Status HardwareHandle::Activate() {
 
 Status HardwareHandle::Deactivate() {
   if (state_ != State::kActive && state_ != State::kFault) return Require(State::kActive, "Deactivate");
-  Status s = loaded_.backend->OnDeactivate();
-  state_ = State::kInactive;
+  Status s = Barrier(name_, "OnDeactivate", [&] { return loaded_.backend->OnDeactivate(); });
+  // a backend that faults while deactivating stays in fault (configure it again)
+  state_ = s.code() == Status::Code::kFault ? State::kFault : State::kInactive;
   return s;
 }
 
 Status HardwareHandle::ReadJoints(JointState* out) {
   if (Status s = Require(State::kActive, "ReadJoints"); !s.ok()) return s;
-  return Track(loaded_.backend->joints()->ReadJoints(out));
+  return Track(Barrier(name_, "ReadJoints", [&] { return loaded_.backend->joints()->ReadJoints(out); }));
 }
 
 Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
@@ -101,12 +118,12 @@ Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
   if (!cmd.target.allFinite() || !cmd.max_effort.allFinite()) {
     return Status::InvalidArgument("JointCommand: target or max_effort is not finite");
   }
-  return Track(loaded_.backend->joints()->WriteJoints(cmd));
+  return Track(Barrier(name_, "WriteJoints", [&] { return loaded_.backend->joints()->WriteJoints(cmd); }));
 }
 
 Status HardwareHandle::ReadPads(std::vector<PadReading>* out) {
   if (Status s = Require(State::kActive, "ReadPads"); !s.ok()) return s;
-  return Track(loaded_.backend->pads()->ReadPads(out));
+  return Track(Barrier(name_, "ReadPads", [&] { return loaded_.backend->pads()->ReadPads(out); }));
 }
 
 Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
@@ -124,18 +141,19 @@ Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
     return Status::InvalidArgument("CartesianCommand: palm.n_target_W must be a finite non-zero vector");
   }
   CartesianInterface* c = loaded_.backend->cartesian();
-  return Track(c ? c->WriteCartesian(cmd) : ik_->WriteCartesian(cmd));
+  return Track(Barrier(name_, "WriteCartesian", [&] { return c ? c->WriteCartesian(cmd) : ik_->WriteCartesian(cmd); }));
 }
 
 Status HardwareHandle::Advance() {
   if (Status s = Require(State::kActive, "Advance"); !s.ok()) return s;
+  auto advance = [&] { return Track(Barrier(name_, "Advance", [&] { return loaded_.backend->Advance(); })); };
   if (!timing_on_) {
-    Status s = Track(loaded_.backend->Advance());
+    Status s = advance();
     if (on_advance_) on_advance_(++advance_calls_);
     return s;
   }
   const double t0 = ThreadCpuSeconds();
-  Status s = Track(loaded_.backend->Advance());
+  Status s = advance();
   const double dt = ThreadCpuSeconds() - t0;
   ++timing_.calls;
   timing_.cpu_s += dt;
@@ -155,7 +173,7 @@ Status HardwareHandle::SetObject(const std::optional<ObjectSpec>& object) {
     if (!object) return Status::Ok();
     return Status::Unsupported("backend '" + name_ + "' hosts no scene object");
   }
-  return s->SetObject(object);
+  return Barrier(name_, "SetObject", [&] { return s->SetObject(object); });
 }
 
 const GroundTruthInterface* HardwareHandle::ground_truth() const {

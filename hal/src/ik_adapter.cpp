@@ -20,6 +20,9 @@ DifferentialIkAdapter::DifferentialIkAdapter(const Kinematics& kin, JointInterfa
 Status DifferentialIkAdapter::WriteCartesian(const CartesianCommand& cmd) {
   JointState js;
   if (Status s = joints_->ReadJoints(&js); !s.ok()) return s;
+  if (js.position.size() != kin_.hand().num_dofs() || !js.position.allFinite())
+    return Status::Fault("IK adapter: the backend's joint state is not " + std::to_string(kin_.hand().num_dofs()) +
+                         " finite positions");
   const KinematicsState ks = kin_.Forward(js.position);
   std::vector<RcpVelocityTask> tasks;
   tasks.reserve(cmd.rcps.size());
@@ -37,6 +40,7 @@ Status DifferentialIkAdapter::WriteCartesian(const CartesianCommand& cmd) {
     palm.priority = 2;  // orientation is the weakest task: after the fingertips
   }
   const Eigen::VectorXd qd = kin_.SolveVelocities(ks, tasks, cmd.palm.enabled ? &palm : nullptr, params_);
+  if (!qd.allFinite()) return Status::Fault("IK adapter: the joint velocities solved are not finite");
   JointCommand jc = JointCommand::Uniform(JointCommand::Mode::kVelocity, qd);
   return joints_->WriteJoints(jc);
 }

@@ -170,8 +170,10 @@ TEST_P(InjectedFault, EndsOnlyItsOwnGoalWithTheReasonAndThePartialCloud) {
     std::lock_guard<std::mutex> l(rec.m);
     last_step = rec.last_progress_step[a];
   }
-  // the fault's cycle is the 450th: exploration step 450 - 60 = 390
-  EXPECT_LE(last_step, kFaultCycle - 60);
+  // the fault's cycle is the 450th: exploration step 450 - 60 = 390; a fault
+  // status (the thrown exception, caught by the handle's barrier) ends the
+  // loop after that step's row, 391
+  EXPECT_LE(last_step, kFaultCycle - 60 + 1);
   EXPECT_GE(last_step, kFaultCycle - 60 - 10);  // the worker sends every 10 ms (5 stub cycles here)
   auto res_a = client.WaitForResult(a, kWait);
   ASSERT_TRUE(res_a.has_value());

@@ -100,9 +100,13 @@ TEST(ShippedBinaries, CtrlCEndsTheClientWithinTwoSecondsAndASecondOneAtOnce) {
                   "--quiet", "--out", out},
                  out + ".log");
   };
+  auto sent = [&](const std::string& tag) {  // the goal is out (the client may start slowly under load)
+    return Eventually([&] { return Slurp(dir + "/" + tag + ".log").find("sent to") != std::string::npos; }, 30s);
+  };
   {  // running: the cancel is answered, the outputs are the service's result
     Child c = explore("once");
-    std::this_thread::sleep_for(1500ms);  // 10 ms a period: cycle ~120 of 400
+    ASSERT_TRUE(sent("once")) << Slurp(dir + "/once.log");
+    std::this_thread::sleep_for(1000ms);  // 10 ms a period: cycle ~100 of 400
     const auto t0 = Clock::now();
     kill(c.pid, SIGINT);
     const int st = c.Wait();
@@ -112,7 +116,8 @@ TEST(ShippedBinaries, CtrlCEndsTheClientWithinTwoSecondsAndASecondOneAtOnce) {
   }
   {  // the backend hangs (cycle 400, ~4 s in): no answer comes, the client writes what it has
     Child c = explore("hung");
-    std::this_thread::sleep_for(6s);
+    ASSERT_TRUE(sent("hung")) << Slurp(dir + "/hung.log");
+    std::this_thread::sleep_for(5s);
     const auto t0 = Clock::now();
     kill(c.pid, SIGINT);
     const int st = c.Wait();
@@ -122,7 +127,8 @@ TEST(ShippedBinaries, CtrlCEndsTheClientWithinTwoSecondsAndASecondOneAtOnce) {
   }
   {  // twice: at once
     Child c = explore("twice");
-    std::this_thread::sleep_for(6s);
+    ASSERT_TRUE(sent("twice")) << Slurp(dir + "/twice.log");
+    std::this_thread::sleep_for(5s);
     const auto t0 = Clock::now();
     kill(c.pid, SIGINT);
     std::this_thread::sleep_for(100ms);
