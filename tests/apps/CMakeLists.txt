@@ -15,18 +15,18 @@ add_test(NAME apps.explore_rejects_an_unknown_parameter
   COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --param field.warp=1 --out ${CMAKE_BINARY_DIR}/bad_param)
 set_tests_properties(apps.explore_rejects_an_unknown_parameter PROPERTIES
   PASS_REGULAR_EXPRESSION "field.warp")
+# what a user reads: the exit status, every output file, report.json's fields
+set(_report_test /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/explore_report_test.py ${_tactex})
 add_test(NAME apps.explore_stub_writes_every_output
-  COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --steps 200 --quiet
-          --out ${CMAKE_BINARY_DIR}/stub_run)
-set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES
-  PASS_REGULAR_EXPRESSION "final state: SUCCEEDED.*report.json" TIMEOUT 300)
-# the stub unpaced through --backend-options: its full run reports the
-# coverage of its virtual sphere (0.962 measured)
+  COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_run --steps 200
+          -- --local --backend stub --scene sphere_r50_close --steps 200)
+set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES TIMEOUT 300)
+# the stub unpaced through --backend-options: its full run covers its virtual
+# sphere (0.962 measured)
 add_test(NAME apps.explore_stub_unpaced_reports_its_coverage
-  COMMAND ${_tactex} explore --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close
-          --quiet --out ${CMAKE_BINARY_DIR}/stub_unpaced)
-set_tests_properties(apps.explore_stub_unpaced_reports_its_coverage PROPERTIES
-  PASS_REGULAR_EXPRESSION "2500 steps.*coverage\\(5 mm\\) 0\\.9[0-9]" TIMEOUT 120)
+  COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_unpaced --steps 2500 --min-coverage 0.9
+          -- --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close)
+set_tests_properties(apps.explore_stub_unpaced_reports_its_coverage PROPERTIES TIMEOUT 120)
 add_test(NAME apps.explore_rejects_bad_backend_options
   COMMAND ${_tactex} explore --local --backend stub --backend-options "{time_scale: -1}" --scene sphere_r50_close
           --quiet --out ${CMAKE_BINARY_DIR}/bad_backend_options)

@@ -52,35 +52,23 @@ RunLog RunGoal(const std::string& backend, const GoalSpec& goal) {
   return run;
 }
 
-class BackendFlow : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(BackendFlow, GoalProgressCloudResult) {
-  const GoalSpec goal = SphereGoal(200);
-  const RunLog run = RunGoal(GetParam(), goal);
-  EXPECT_EQ(run.result.state, GoalState::kSucceeded) << run.result.message;
-  EXPECT_EQ(run.result.backend, GetParam());
-  EXPECT_EQ(run.result.steps, 200);
-  EXPECT_GT(run.progress, 0);
-  EXPECT_EQ(run.result.history.size(), 200u) << "one progress row per step in the result";
-  ASSERT_FALSE(run.result.cloud.empty());
-  EXPECT_EQ(static_cast<int>(run.result.cloud.size()), run.result.contacts);
-  // chunks numbered 0..n-1 without gaps, in order
-  for (std::size_t i = 0; i < run.chunks.size(); ++i) EXPECT_EQ(run.chunks[i], i);
-  EXPECT_LT(MaxSurfaceDistance(*goal.object, run.result.cloud), 0.01);
-  const std::vector<GoalState> expected{GoalState::kAccepted, GoalState::kExecuting, GoalState::kSucceeded};
-  EXPECT_EQ(run.states, expected);
-}
-
-INSTANTIATE_TEST_SUITE_P(Backends, BackendFlow, ::testing::Values("stub", "sim"));
-
-// the service cannot tell which backend it drives: same protocol, cloud on the surface
-TEST(BackendSwap, SameProtocolSequenceForOdeAndStub) {
+// the service cannot tell which backend it drives: the same goal on the ODE
+// simulation and on the stub gives the same protocol sequence, one progress
+// row per step, gap-free chunks, paired events and a cloud on the surface
+TEST(BackendSwap, SameProtocolForOdeAndStub) {
   const GoalSpec goal = SphereGoal(250);
   const RunLog sim = RunGoal("sim", goal);
   const RunLog stub = RunGoal("stub", goal);
-  EXPECT_EQ(sim.states, stub.states);
-  for (const RunLog* r : {&sim, &stub}) {
-    EXPECT_EQ(r->result.state, GoalState::kSucceeded);
+  const std::vector<GoalState> expected{GoalState::kAccepted, GoalState::kExecuting, GoalState::kSucceeded};
+  EXPECT_EQ(sim.states, expected);
+  EXPECT_EQ(stub.states, expected);
+  for (const auto& [backend, r] : {std::pair<std::string, const RunLog*>{"sim", &sim}, {"stub", &stub}}) {
+    SCOPED_TRACE(backend);
+    EXPECT_EQ(r->result.state, GoalState::kSucceeded) << r->result.message;
+    EXPECT_EQ(r->result.backend, backend);
+    EXPECT_EQ(r->result.steps, 250);
+    EXPECT_GT(r->progress, 0);
+    EXPECT_EQ(r->result.history.size(), 250u) << "one progress row per step in the result";
     EXPECT_EQ(r->chunks.size(), r->result.cloud_chunks);
     for (std::size_t i = 0; i < r->chunks.size(); ++i) EXPECT_EQ(r->chunks[i], i);
     // events pair up: every start is followed by its end (or a large one)
@@ -94,6 +82,7 @@ TEST(BackendSwap, SameProtocolSequenceForOdeAndStub) {
       }
     }
     ASSERT_FALSE(r->result.cloud.empty());
+    EXPECT_EQ(static_cast<int>(r->result.cloud.size()), r->result.contacts);
     EXPECT_LT(MaxSurfaceDistance(*goal.object, r->result.cloud), 0.01);
   }
   EXPECT_TRUE(sim.result.has_quality);

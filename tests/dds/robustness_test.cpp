@@ -261,12 +261,18 @@ TEST(Robustness, StalledReaderDoesNotSlowTheControlLoop) {
     q.resource_limits().max_samples_per_instance = 1;
   };
   const std::string& s = cfg.service_name;
-  stalled.Reader<msg::CloudChunkPubSubType>(detail::TopicName(s, "cloud"), "cloud_reader", nullptr, stall);
-  stalled.Reader<msg::ProgressPubSubType>(detail::TopicName(s, "progress"), "progress_reader", nullptr, stall);
-  stalled.Reader<msg::ReconfigurationEventPubSubType>(detail::TopicName(s, "events"), "event_reader", nullptr, stall);
-  stalled.Reader<msg::GoalStatusPubSubType>(detail::TopicName(s, "status"), "status_reader", nullptr, stall);
-  stalled.Reader<msg::ResultPubSubType>(detail::TopicName(s, "result"), "result_reader", nullptr, stall);
-  std::this_thread::sleep_for(500ms);  // discovery settles (not an assertion)
+  const std::vector<fdds::DataReader*> readers{
+      stalled.Reader<msg::CloudChunkPubSubType>(detail::TopicName(s, "cloud"), "cloud_reader", nullptr, stall),
+      stalled.Reader<msg::ProgressPubSubType>(detail::TopicName(s, "progress"), "progress_reader", nullptr, stall),
+      stalled.Reader<msg::ReconfigurationEventPubSubType>(detail::TopicName(s, "events"), "event_reader", nullptr,
+                                                          stall),
+      stalled.Reader<msg::GoalStatusPubSubType>(detail::TopicName(s, "status"), "status_reader", nullptr, stall),
+      stalled.Reader<msg::ResultPubSubType>(detail::TopicName(s, "result"), "result_reader", nullptr, stall)};
+  ASSERT_TRUE(Eventually([&] {  // every stalled reader matched the service's writer
+    for (auto* r : readers)
+      if (detail::MatchedWriters(r) == 0) return false;
+    return true;
+  }));
   const GoalResult stalled_run = run();
 
   // the loop's own time per step must not grow by a 100 ms blocking write

@@ -100,9 +100,9 @@ TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   EXPECT_EQ(rec.progress, r.steps);
   EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
   EXPECT_TRUE(rec.steps_increase);
+  // every start has its end, but for one still open when the budget ran out
   EXPECT_EQ(rec.events, 2 * (r.reconfigurations_small + r.reconfigurations_large) -
-                            (ex.state() == ControlState::kFinished ? 0 : 1) +
-                            0 * rec.events)  // every start has its end ...
+                            (ex.state() == ControlState::kFinished ? 0 : 1))
       << "small " << r.reconfigurations_small << " large " << r.reconfigurations_large;
 }
 

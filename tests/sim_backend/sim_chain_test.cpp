@@ -133,15 +133,13 @@ TEST(JointChains, StiffQuickstepKeepsTheFingertipFkErrorBelow2mmAt10N) {
   EXPECT_LT(s.max_tcp_fk_error, 0.002);
 }
 
-TEST(JointChains, TheDefaultQuickstepStretchesTheChainsByAFewMillimetres) {
-  // known limit of the default 10 x 16, sor 1.3, erp 0.7, 0.01 kg / 1e-5
-  // floors: measured 4.9 mm fingertip FK error, 2.1 mm hinge separation at
-  // 10 N (README, known problem; 10 x 20 with erp 0.6: 4.8 / 2.2 mm, with
-  // erp 0.2: 12.0 / 3.9 mm)
+TEST(JointChains, TheDefaultQuickstepKeepsTheChainsWithinTheirMeasuredStretch) {
+  // ceilings from what the default 10 x 16, sor 1.3, erp 0.7, 0.01 kg / 1e-5
+  // floors reach at 10 N: 4.9 mm fingertip FK error, 2.1 mm hinge separation
+  // (a known limit: README; the stretch is not asserted, only bounded)
   const ChainStats s = Explore("", 300);
   ASSERT_TRUE(s.ok);
   Print("default quickstep 10 x 16, 10 N", s);
-  EXPECT_GT(s.max_fk_error, 0.002);
   EXPECT_LT(s.max_fk_error, 0.0055);
   EXPECT_LT(s.max_separation, 0.0025);
 }

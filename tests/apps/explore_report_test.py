@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Runs `tactex explore ... --out DIR` and checks what a user reads: the exit
+status, every output file, and report.json's fields.
+
+usage: explore_report_test.py TACTEX OUT_DIR [--steps N] [--min-coverage C] -- EXPLORE_ARGS...
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+FILES = ["cloud.pcd", "cloud.ply", "progress.csv", "events.csv", "attractive_remaining.csv", "report.json"]
+
+
+def main():
+    argv = sys.argv[1:]
+    sep = argv.index("--")
+    p = argparse.ArgumentParser()
+    p.add_argument("tactex")
+    p.add_argument("out")
+    p.add_argument("--steps", type=int, required=True, help="the step count report.json must show")
+    p.add_argument("--min-coverage", type=float, default=None, help="coverage_5mm floor, 0..1")
+    a = p.parse_args(argv[:sep])
+    cmd = [a.tactex, "explore", *argv[sep + 1:], "--quiet", "--out", a.out]
+    run = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    failures = []
+    if run.returncode != 0:
+        failures.append(f"exit status {run.returncode}, expected 0")
+    for f in FILES:
+        if not os.path.isfile(os.path.join(a.out, f)):
+            failures.append(f"missing output {f}")
+    report = {}
+    try:
+        with open(os.path.join(a.out, "report.json")) as fh:
+            report = json.load(fh)
+    except (OSError, ValueError) as e:
+        failures.append(f"report.json unreadable: {e}")
+    if report:
+        if report.get("final_state") != "SUCCEEDED":
+            failures.append(f"final_state {report.get('final_state')!r}, expected 'SUCCEEDED'")
+        if report.get("steps") != a.steps:
+            failures.append(f"steps {report.get('steps')}, expected {a.steps}")
+        if report.get("partial") is not False:
+            failures.append(f"partial {report.get('partial')!r}, expected false")
+        if report.get("contacts", 0) <= 0 or report.get("contacts") != report.get("cloud_points"):
+            failures.append(f"contacts {report.get('contacts')} / cloud_points {report.get('cloud_points')}")
+        if a.min_coverage is not None and not report.get("coverage_5mm", 0.0) >= a.min_coverage:
+            failures.append(f"coverage_5mm {report.get('coverage_5mm')} below {a.min_coverage}")
+    if failures:
+        print("command:", " ".join(cmd))
+        print(run.stdout, run.stderr, sep="\n")
+        for f in failures:
+            print("FAIL:", f)
+        return 1
+    print(f"ok: {report['steps']} steps, {report['contacts']} contacts, coverage {report.get('coverage_5mm')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
