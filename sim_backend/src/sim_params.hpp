@@ -19,12 +19,8 @@ struct SimParams {
   // time stepping
   int substeps = 10;              ///< physics steps per control period, [1, 10000]
   std::string solver = "quickstep";  ///< "direct" (dWorldStep, exact LCP) or "quickstep" (iterative SOR)
-  /// dWorldQuickStep iterations (quickstep only), [1, 1000]. 16 with erp 0.7
-  /// holds the chains as 20 with erp 0.6 did (chain test 2.1 / 4.9 mm against
-  /// 2.2 / 4.8 mm, limit overshoot 0.009 rad both), costs 15 % less physics in
-  /// receiver episodes and explores better (nine scenes x five poses, sets
-  /// A / B / C: 0.929 / 0.920 / 0.924 against 0.911 / 0.913 / 0.909;
-  /// docs/RESULTS.md). 10 faults against a full-effort joint limit.
+  /// dWorldQuickStep iterations (quickstep only), [1, 1000]; with erp 0.7 the
+  /// default (how it was chosen: docs/RESULTS.md, "Defaults").
   int solver_iterations = 16;
   double sor = 1.3;               ///< successive over-relaxation factor, (0, 2]
   bool joint_projection = true;   ///< direct solver: after each substep put every body back onto its
@@ -39,26 +35,22 @@ struct SimParams {
   double contact_max_correcting_vel = 0.05;  ///< dWorldSetContactMaxCorrectingVel [m/s], [0, 100]
   double contact_surface_layer = 0.0005;     ///< allowed penetration [m], [0, 0.01]
   double friction = 0.6;                     ///< Coulomb coefficient mu, [0, 100]
-  int max_contacts_per_pair = 3;             ///< [1, 64] (4: +5-10 % CPU on meshes)
+  int max_contacts_per_pair = 3;             ///< [1, 64]
   /// Mesh objects: of the contacts one collider call returns, those closer
   /// than this to one already kept are dropped [m], [0, 0.01], 0 = keep all.
-  /// Adjacent triangles report the same touch point (27 % of the receiver's
-  /// mesh contacts lay within 1 mm of another); each costs the solver 3 rows.
+  /// Adjacent triangles report the same touch point; each costs the solver 3 rows.
   double mesh_contact_merge_m = 0.001;
   /// Mesh objects: the collider returns the first max_contacts_per_pair
   /// contacts it finds (ODE's CONTACTS_UNIMPORTANT) instead of testing every
-  /// triangle the geom's box touches for deeper ones. Receiver bench with the
-  /// palm box on the mesh: 705 -> 624 us (median of 6 interleaved pairs),
-  /// contact joints per substep 11.9 -> 8.2; the receivers' coverage, sets A / B,
-  /// 0.828 / 0.808 -> 0.832 / 0.836 (docs/BENCHMARKS.md, docs/RESULTS.md).
+  /// triangle the geom's box touches for deeper ones (cost and coverage:
+  /// docs/BENCHMARKS.md).
   bool mesh_first_contacts = true;
   /// Mesh objects: who collides the finger links' capsules with the mesh.
   /// "ode": ODE's capsule-trimesh collider (also honours mesh_first_contacts),
   /// called only when the mesh's own tree (CapsuleMeshCollider) finds a
   /// triangle within the radius. "tactex": CapsuleMeshCollider's contacts
-  /// (exact distances, at most three spread contacts): 12 % less physics on
-  /// the receiver bench, but the receivers' coverage 4-8 points lower
-  /// (docs/BENCHMARKS.md, docs/RESULTS.md), so not the default.
+  /// (exact distances, at most three spread contacts): cheaper, but the
+  /// receivers explore worse with it (docs/BENCHMARKS.md), so not the default.
   std::string capsule_mesh_collider = "ode";
   bool self_collision = true;     ///< collide non-neighbouring robot links with each other
   // actuators

@@ -7,13 +7,10 @@ namespace tactex::exploration {
 
 /// Attractive grid, repulsive sources and the dynamic field (paper IV.A, IV.B).
 struct FieldParams {
-  /// Nominal spacing of the attractive grid P_a [m]. Each box axis of extent e
-  /// gets round(e / grid_spacing) + 1 sources spanning it. 0.0358 reproduces
-  /// the paper's |P_a| (64, 27, 36, 45, 27) but leaves too few sources near the
-  /// surface: they are consumed early and nothing draws the fingers on (mean
-  /// coverage of the nine scenes x 2 start poses 0.46). 0.02 (|P_a| 216 for the
-  /// r = 5 cm sphere) measured 0.63, with d_min 0.012 and v_max_rcp 0.08 0.72
-  /// (docs/RESULTS.md, "Defaults").
+  /// Nominal spacing of the attractive grid P_a [m], > 0. Each box axis of
+  /// extent e gets round(e / grid_spacing) + 1 sources spanning it (|P_a| 216
+  /// for the r = 5 cm sphere; the paper's counts need about 0.036; how the
+  /// default was chosen: docs/RESULTS.md, "Defaults").
   double grid_spacing = 0.02;
   /// Contacts count as "inside the exploration space" up to this far outside
   /// the estimated box [m].
@@ -23,34 +20,25 @@ struct FieldParams {
   /// Softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2) [m]; keeps the
   /// field bounded at a source (a contact lies on the fingertip itself).
   double softening = 0.006;
-  /// An attractive source is deleted when a fingertip comes this close [m]:
-  /// "somewhat larger than the fingertip" (tip spheres 1.5-1.7 cm across).
-  /// 2.2 cm let the tips (and the FK error of a stretched finger chain in the
-  /// sim) delete the sources inside the object, which emptied P_a early;
-  /// 1.2 cm (the tip sphere's diameter) measured best with the 2 cm grid.
+  /// An attractive source is deleted when a fingertip comes this close [m],
+  /// > 0 (the paper: "somewhat larger than the fingertip"; the URDF's tip
+  /// spheres are 1.4-1.56 cm across; docs/RESULTS.md, "Defaults").
   double d_min = 0.012;
   /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
-  /// Grid refinement (not in the paper; 0 = off, the paper's field): once no
-  /// attractive source has been consumed for this many steps, the centres of
-  /// the grid's cells whose nearest contact lies in [refine_near_min,
-  /// refine_near_max] and that no fingertip is within d_min of become
-  /// attractive sources, once per run. Late in a run the grid's reachable
-  /// sources are consumed (on the receiver at 45 deg all but 2 of 324) while
-  /// the surface between them is not covered. 100 / 75 / 150 / 300 steps:
-  /// nine-scene mean 0.849 / 0.847 / 0.842 / 0.838 on one set of 45 runs
-  /// (0.858 / 0.840 / 0.846 on the second) against 0.813 / 0.820 without
-  /// (docs/RESULTS.md).
+  /// Grid refinement (not in the paper; 0 = off, the paper's field) [steps],
+  /// >= 0: once no attractive source has been consumed for this many steps,
+  /// the centres of the grid's cells whose nearest contact lies in
+  /// [refine_near_min, refine_near_max] and that no fingertip is within d_min
+  /// of become attractive sources. Late in a run the grid's reachable sources
+  /// are consumed while the surface between them is not covered
+  /// (docs/RESULTS.md, "Defaults").
   int refine_after_stall_steps = 100;
-  /// Refinement rounds: each further stall adds the cell centres that
+  /// Refinement rounds, >= 1: each further stall adds the cell centres that
   /// qualify by then (the felt surface has grown) and were not added before.
-  /// 2 / 4 rounds: 0.854 / 0.855 and 0.866 / 0.866 on the two sets (1: 0.849 / 0.858).
   int refine_rounds = 2;
   double refine_near_min = 0.005;  ///< [m]
-  /// [m], in (refine_near_min, 0.1]. With refine_outer_cells 1: 0.020 /
-  /// 0.025 / 0.030 measured nine-scene means 0.904 / 0.907 / 0.903 (set A),
-  /// 0.902 / 0.905 / 0.901 (B), 0.895 / 0.901 / 0.879 (C); r3 l16 0.788 /
-  /// 0.838 / 0.811, 0.824 / 0.806 / 0.823, 0.760 / 0.787 / 0.757 (docs/RESULTS.md).
+  /// Farthest a candidate's nearest contact may be [m], in (refine_near_min, 0.1].
   double refine_near_max = 0.025;
   /// A refined source is consumed when a fingertip comes this close [m]
   /// (d_min for the grid's own). Below d_min, a fingertip hovering over the
@@ -60,18 +48,11 @@ struct FieldParams {
   /// Layers of grid cells outside the estimated box whose centres are also
   /// refinement candidates, [0, 3] (0: the box's cells only). The grid spans
   /// the box, so on a cylinder every cell centre lies inside the object and
-  /// nothing refined draws a finger over its caps; one layer adds candidates
-  /// half a spacing beyond each face. 1 against 0 (refine_near_max 0.020):
-  /// nine-scene means 0.904 / 0.902 / 0.895 against 0.880 / 0.883 / 0.865 on
-  /// sets A / B / C, every scene but the small spheres up (r3 l16 0.788 /
-  /// 0.824 / 0.760 against 0.776 / 0.772 / 0.717); a second layer lies
-  /// farther than refine_near_max from any contact and changes nothing.
+  /// nothing refined would draw a finger over its caps; one layer adds
+  /// candidates half a spacing beyond each face.
   int refine_outer_cells = 1;
   /// Each grid cell (and outer cell) offers the centres of subdivision^3
-  /// equal sub-cells as candidates, [1, 4] (1: the cells' own centres). 2
-  /// against 1: sets A / B / C 0.908 / 0.911 / 0.912 against 0.903 / 0.899 /
-  /// 0.893, r3 l16 0.861 / 0.832 / 0.815 against 0.849 / 0.798 / 0.760; 3:
-  /// 0.904 / 0.915 / 0.909, r3 l16 0.796 / 0.838 / 0.799 (docs/RESULTS.md).
+  /// equal sub-cells as candidates, [1, 4] (1: the cells' own centres).
   int refine_cell_subdivision = 2;
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
@@ -82,17 +63,16 @@ struct VelocityParams {
   double window_spacing = 0.004;  ///< spacing of the window's grid points [m]
   bool analytic_gradient = false; ///< exact gradient instead of the window (option)
   double k_v = 0.004;             ///< eq. (2) gain [m/s per (potential/m)]
-  /// RCP and TCP speed limits [m/s]. With k_cs_perp 3.0, 0.10 / 0.04 measured
-  /// a nine-scene mean of 0.822 / 0.814 on two sets of 45 runs against 0.801 /
-  /// 0.794 with 0.08 / 0.03; either raised alone gave nothing (docs/RESULTS.md).
+  /// RCP and TCP speed limits [m/s], > 0: eq. (2)'s speed is clamped to
+  /// them (docs/RESULTS.md, "Defaults").
   double v_max_rcp = 0.10;
   double v_max_tcp = 0.04;
   /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
   double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
-  double k_cs_perp = 3.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp (1.0 / 1.5 / 2.0 / 3.0 / 4.0: nine-scene mean 0.757 / 0.780 / 0.796 / 0.801 / 0.787, docs/RESULTS.md)
-  /// Virtual actuator force limit [N], <= 0 backend default. 30 N stretched
-  /// the sim's finger chains (FK off by up to 5 cm, tips "inside" the object).
+  double k_cs_perp = 3.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp, >= 0 (docs/RESULTS.md)
+  /// Virtual actuator force limit [N], <= 0 backend default. Stronger
+  /// actuators stretch the simulated finger chains (sim_backend/README.md).
   double rcp_max_force = 10.0;
   double tcp_max_force = 0.0;  ///< [N], <= 0 backend default
   void Validate() const;
@@ -114,9 +94,7 @@ struct ContactParams {
   /// length (true) or is the plain projection (false, the paper's literal
   /// reading). The projection alone leaves a finger whose primary velocity
   /// points mostly into the surface (late in a run, when the remaining
-  /// attractive sources lie inside the object) crawling at a fraction of it;
-  /// keeping the length measured +0.017 mean coverage over nine scenes x ten
-  /// start poses, +0.020 together with deadlock.tcp_goal_around_object
+  /// attractive sources lie inside the object) crawling at a fraction of it
   /// (docs/RESULTS.md).
   bool keep_speed = true;
   void Validate() const;
@@ -128,21 +106,15 @@ struct DeadlockParams {
   /// The speeds fed to the filters are the mean velocity vectors over this
   /// many control periods (net displacement / time), so a fingertip jittering
   /// in contact reads as still; 1 = the instantaneous speed of the last
-  /// period. With 1 the sim's jitter (filtered RCP speed 0.02-0.1 m/s while
-  /// the hand makes no progress) kept every deadlock from being detected
-  /// (0 reconfigurations in all nine scenes); 12 (0.48 s) fired 1-23 per run
-  /// when chosen (0-11 with today's defaults; the paper 10-35), at the same
-  /// coverage (docs/RESULTS.md).
+  /// period, >= 1 (docs/RESULTS.md).
   int speed_window_steps = 12;
-  // From the windowed traces: on the sim a hand making progress shows nu_tcp
-  // 0.01-0.025 and nu_rcp 0.01-0.025; the kinematic stub stalls below 0.005.
+  // thresholds on the windowed, filtered speeds (docs/RESULTS.md: their traces)
   double nu_tcp_min = 0.006;     ///< deadlock when nu_tcp below ...
   double nu_rcp_min = 0.012;     ///< ... and nu_rcp below
   double nu_rcp2_min = 0.004;    ///< large reconfiguration when nu_rcp below
   double nu_tcp_max = 0.012;     ///< small reconfiguration ends above
   int warmup_steps = 40;         ///< no detection during the first steps
-  /// no detection this long after a reconfiguration (40 let the windowed
-  /// detector fire 16-18 times on the reference sphere, above the paper's 12)
+  /// no detection this long after a reconfiguration [steps], >= 0
   int refractory_steps = 120;
   int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
   /// ... and lasts at least this long, whatever nu_tcp (0: the paper's end at nu_tcp_max)
@@ -162,7 +134,7 @@ struct DeadlockParams {
   /// centre, at the TCP's present distance from that centre (true), or at the
   /// mean itself (false, the paper's literal reading). Late in a run the
   /// remaining sources are the ones inside the object, and the literal goal
-  /// pulls the palm onto the object, where it stays (docs/RESULTS.md).
+  /// pulls the palm onto the object, where it stays.
   bool tcp_goal_around_object = true;
   /// Small reconfiguration: the remaining attractive sources enter that mean
   /// weighted by their distance to the nearest contact cluster (capped at
@@ -179,10 +151,8 @@ struct DeadlockParams {
   /// starts again at each large one; StallCounter). A hand clamped onto the object by its unsensed
   /// finger links (no pad in contact, the fingertips 1-2 cm off the surface)
   /// reads nu_rcp just above nu_rcp2_min: the small reconfigurations free it
-  /// for a few steps only and it settles back into the same grasp (one r3 l16
-  /// run: ten of them in a row over 1300 steps without a new cluster).
-  /// 150 / 250 steps: sets A / B 0.879 / 0.874 and 0.879 / 0.872 against
-  /// 0.872 / 0.871 (docs/RESULTS.md).
+  /// for a few steps only and it settles back into the same grasp
+  /// (docs/RESULTS.md).
   int stall_steps = 150;
   int stall_min_clusters = 3;  ///< progress: this many new P_r clusters in stall_steps, [1, 100000]
   void Validate() const;
@@ -196,9 +166,8 @@ struct PalmParams {
   double max_torque = 0.0;  ///< [N m], <= 0 backend default
   /// While a palm pad touches the object, the TCP velocity loses its part
   /// along the palm normal (toward the object), so the palm slides instead of
-  /// pressing itself onto it. Off by default (the paper's palm only senses):
-  /// measured +0.013 / +0.020 mean coverage on two sets of 45 runs, but up
-  /// on some scenes and down on others (docs/RESULTS.md).
+  /// pressing itself onto it. Off by default: the paper's palm only senses
+  /// (docs/RESULTS.md).
   bool yield_in_contact = false;
   void Validate() const;
 };
