@@ -75,6 +75,11 @@ TEST(Ownership, OnlyTheSenderOrItsTokenCancelsAGoal) {
   auto end = a.WaitForEnd(id, kWait);
   ASSERT_TRUE(end);
   EXPECT_EQ(end->state, GoalState::kCanceled);
+  // another client under A's id received the replies to A's and B's
+  // commands (addressed to that id); its own query gets its own answer
+  auto now = f.Command(id, CommandKind::kStatus, kWait);
+  ASSERT_TRUE(now);
+  EXPECT_EQ(now->state, GoalState::kCanceled) << "an older command's reply was taken for this one";
 }
 
 // a client at its quota is refused with the limit named, and waits for its
@@ -187,8 +192,6 @@ TEST(Security, IdentityIsTheCertificateAndOwnershipHolds) {
   // a raw goal from bob's participant that claims to be alice's
   detail::Participant raw(TestDomain(), DefaultQosProfileFile(), "raw-bob", {}, s.certs + "/bob");
   auto* w = raw.Writer<msg::GoalRequestPubSubType>(detail::TopicName(s.t.name, "goal"), "goal_writer");
-  ExplorationClient bob_sees(s.Client("bob"));  // bob's replies come to bob
-  ASSERT_TRUE(bob_sees.WaitForService(kWait));
   ASSERT_TRUE(Eventually([&] { return detail::MatchedReaders(w) > 0; }));
   GoalSpec forged = SphereGoal(50);
   forged.id = NewGoalId();
@@ -208,6 +211,22 @@ TEST(Security, IdentityIsTheCertificateAndOwnershipHolds) {
   auto end = alice.WaitForEnd(id, kWait);
   ASSERT_TRUE(end);
   EXPECT_EQ(end->state, GoalState::kCanceled);
+
+  // the result goes to its owner only; bob may still ask for its state
+  auto fetched = bob.Command(id, CommandKind::kFetch, kWait);
+  ASSERT_TRUE(fetched);
+  EXPECT_EQ(fetched->code, ReasonCode::kNotOwner) << fetched->message;
+  EXPECT_FALSE(bob.WaitForResult(id, 500ms));
+  auto state = bob.Command(id, CommandKind::kStatus, kWait);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->state, GoalState::kCanceled);
+  // alice's certificate, from another process: `tactex fetch` writes the outputs
+  Child f = Spawn({s.t.bin + "tactex", "fetch", "--domain", s.t.domain, "--service", s.t.name, "--security",
+                   s.certs + "/alice", ToString(id), "--out", s.t.dir + "/fetched"},
+                  s.t.dir + "/fetch.log");
+  const int fst = f.Wait();
+  EXPECT_TRUE(WIFEXITED(fst) && WEXITSTATUS(fst) == 0) << Slurp(s.t.dir + "/fetch.log");
+  EXPECT_EQ(ReportField(Slurp(s.t.dir + "/fetched/report.json"), "final_state"), "\"CANCELED\"");
   kill(server.pid, SIGTERM);
   server.Wait();
 }

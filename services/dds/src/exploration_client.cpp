@@ -50,6 +50,7 @@ class ExplorationClient::Impl {
   std::map<std::string, Instance> instances_;  // of our service, by instance id
   std::map<GoalId, std::string> goal_instance_;  // where each goal we sent went
   std::map<GoalId, std::map<std::string, GoalStatusInfo>> replies_;  // command replies, by instance
+  std::map<GoalId, std::uint32_t> asked_;  // the request id of the pending command per goal
   bool AliveLocked(const Instance& i) const {
     return !i.disposed && Clock::now() - i.heard <= std::chrono::milliseconds(config_.service_lost_after_ms);
   }
@@ -162,9 +163,12 @@ void ExplorationClient::Impl::OnStatus(fdds::DataReader* r) {
     GoalStatusInfo s = detail::FromIdl(m);
     if (static_cast<int>(s.state) > static_cast<int>(GoalState::kRejected)) continue;
     if (s.client_id != config_.client_id) continue;  // a filter that did not filter (another vendor's writer)
-    if (s.reply) {  // an answer to one of our commands
+    if (s.reply) {  // an answer to one of our commands (an older one's, or another process's
+                    // under the same client id, is not)
       {
         std::lock_guard<std::mutex> lock(mutex_);
+        auto a = asked_.find(s.id);
+        if (a == asked_.end() || a->second != s.request_id) continue;
         replies_[s.id][s.instance] = s;
       }
       cv_.notify_all();
@@ -392,8 +396,9 @@ GoalId ExplorationClient::SendGoal(GoalSpec goal) {
 
 namespace {
 msg::GoalCommand MakeCommand(const GoalId& id, const ClientConfig& c, CommandKind kind, const std::string& instance,
-                             const detail::Secret& secret = {}) {
+                             const detail::Secret& secret = {}, std::uint32_t request_id = 0) {
   msg::GoalCommand m;
+  m.request_id(request_id);
   std::copy(secret.begin(), secret.end(), m.secret().begin());
   m.goal_id(id);
   m.service(c.service_name);
@@ -429,14 +434,18 @@ std::optional<GoalStatusInfo> ExplorationClient::Command(const GoalId& id, Comma
       throw std::invalid_argument("cancel token '" + cancel_token + "' is not 32 hex digits");
   }
   std::vector<std::string> asked;
+  const detail::Secret nonce = detail::RandomSecret();
+  const std::uint32_t request_id =
+      1u + (static_cast<std::uint32_t>(nonce[0]) | nonce[1] << 8 | nonce[2] << 16 | std::uint32_t(nonce[3] & 0x7f) << 24);
   {
     std::lock_guard<std::mutex> lock(impl_->mutex_);
     impl_->replies_.erase(id);
+    impl_->asked_[id] = request_id;
     for (const auto& [inst, i] : impl_->instances_)
       if (impl_->AliveLocked(i)) asked.push_back(inst);
   }
   for (const std::string& inst : asked) {  // each instance answers the command addressed to it
-    msg::GoalCommand m = MakeCommand(id, impl_->config_, kind, inst, token);
+    msg::GoalCommand m = MakeCommand(id, impl_->config_, kind, inst, token, request_id);
     impl_->command_w_->write(&m);
   }
   std::unique_lock<std::mutex> lock(impl_->mutex_);

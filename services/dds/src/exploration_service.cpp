@@ -411,14 +411,14 @@ void ExplorationService::Impl::TakeCommands() {
       ++stats_.ignored_samples;
       continue;
     }
-    HandleCommand(m);
+    HandleCommand(m, detail::WriterParticipant(info));
   }
   const auto now = Clock::now();
   for (auto it = early_cancels_.begin(); it != early_cancels_.end();)
     it = now - it->second.at > std::chrono::seconds(30) ? early_cancels_.erase(it) : std::next(it);
 }
 
-void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
+void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const detail::ParticipantId& writer) {
   const auto kind = static_cast<CommandKind>(m.kind());
   const std::string from = m.client_id().to_string();
   detail::Secret secret{};
@@ -453,7 +453,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
     st.code = ReasonCode::kUnknownGoal;
     st.message = "goal_id " + ToString(id) + " is not a goal of instance " + instance_ + " of service '" +
                  config_.service_name + "'";
-    PublishReply(st, from);
+    PublishReply(st, from, m.request_id());
     Log("command " + std::to_string(m.kind()) + " on unknown goal " + ToString(id) + " REJECTED (unknown_goal)");
     return;
   }
@@ -465,14 +465,25 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
       st.state = GoalState::kRejected;
       st.code = ReasonCode::kNotOwner;
       st.message = "cancel: only the client that sent goal " + ToString(id) + " can cancel it (its cancel token)";
-      PublishReply(st, from);
+      PublishReply(st, from, m.request_id());
       Log("cancel of goal " + ToString(id) + " by " + from + " REJECTED (not_owner)");
       return;
     }
     CancelRecord(rec, false);
   }
   if (kind == CommandKind::kFetch && row) {
-    ServeStored(*row, from, true);
+    // with security, a result goes to its owner's certificate only (states stay open to status queries)
+    if (part_->secure() && part_->CommonNameOf(writer) != row->status.client_id) {
+      GoalStatusInfo st;
+      st.id = id;
+      st.owner = row->status.client_id;
+      st.state = GoalState::kRejected;
+      st.code = ReasonCode::kNotOwner;
+      st.message = "fetch: with DDS Security on, only the client that sent goal " + ToString(id) + " can fetch it";
+      PublishReply(st, from, m.request_id());
+      return;
+    }
+    ServeStored(*row, from, true, m.request_id());
     return;
   }
   GoalStatusInfo st;
@@ -483,7 +494,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m) {
     st = row->status;
   }
   st.id = id;
-  PublishReply(st, from);
+  PublishReply(st, from, m.request_id());
 }
 
 // a client's participant left the domain: its unfinished goals end (policy cancel)

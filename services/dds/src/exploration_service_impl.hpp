@@ -57,7 +57,7 @@ class ExplorationService::Impl {
   void DispatchLoop();
   void TakeGoals();
   void TakeCommands();
-  void HandleCommand(const msg::GoalCommand& m);
+  void HandleCommand(const msg::GoalCommand& m, const detail::ParticipantId& from);
   void HandleGoal(const msg::GoalRequest& m, const detail::ParticipantId& from);
   void CancelGoalsOfLostClients();
   void CancelRecord(const RecordPtr& rec, bool during_shutdown);
@@ -72,7 +72,7 @@ class ExplorationService::Impl {
   void PublishReject(const GoalId& id, const std::string& client, ReasonCode code, const std::string& msg);
   /// the answer to a command, addressed to its sender: `st` as this instance
   /// knows the goal (reply set, addressee replaced)
-  void PublishReply(GoalStatusInfo st, const std::string& to);
+  void PublishReply(GoalStatusInfo st, const std::string& to, std::uint32_t request_id);
   void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
   /// the result sample's CDR when a state store keeps it, else empty
   std::string WriteResult(const RecordPtr& rec, const GoalResult& r);
@@ -134,7 +134,8 @@ class ExplorationService::Impl {
   bool AnswerFromStore(const msg::GoalRequest& m);
   /// the stored goal's result (when kept) and final status, addressed to
   /// `to`; as a reply to a command when `reply`
-  void ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply);
+  void ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply,
+                   std::uint32_t request_id = 0);
   std::optional<detail::GoalStore::Row> FindStored(const GoalId& id);
   Clock::time_point last_prune_{};  // dispatcher thread
   std::string instance_;  // random per incarnation: what goals address

@@ -16,6 +16,7 @@ void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, 
   st.owner = rec->client_id;
   st.instance = instance_;
   st.reply = false;
+  st.request_id = 0;
   st.state = s;
   st.code = code;
   st.message = text;
@@ -26,7 +27,8 @@ void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, 
   if (!status_w_->write(&m)) CountFailedWrite("status of goal " + ToString(rec->id));
 }
 
-void ExplorationService::Impl::PublishReply(GoalStatusInfo st, const std::string& to) {
+void ExplorationService::Impl::PublishReply(GoalStatusInfo st, const std::string& to, std::uint32_t request_id) {
+  st.request_id = request_id;
   if (st.owner.empty() && !st.reply) st.owner = st.client_id;
   st.client_id = to;
   st.instance = instance_;
@@ -104,7 +106,8 @@ std::optional<detail::GoalStore::Row> ExplorationService::Impl::FindStored(const
 
 // a stored goal's result (the final one, or the partial one of a goal that
 // was running when the service died) and final status, addressed to `to`
-void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply) {
+void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply,
+                                           std::uint32_t request_id) {
   msg::Result stored;
   if (!row.result_cdr.empty() && detail::Decode(row.result_cdr, &stored)) {
     std::lock_guard<std::mutex> lock(result_sample_mutex_);
@@ -120,7 +123,7 @@ void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, co
   st.owner = row.status.client_id;
   st.backend = config_.backend;
   if (reply) {
-    PublishReply(st, to);
+    PublishReply(st, to, request_id);
     return;
   }
   // the owner sent the goal again: the stored end is its answer. A goal

@@ -96,6 +96,7 @@ msg::GoalStatus ToIdl(const GoalStatusInfo& s) {
   m.owner(s.owner);
   m.instance(s.instance);
   m.reply(s.reply);
+  m.request_id(s.request_id);
   m.state(static_cast<std::uint8_t>(s.state));
   m.code(static_cast<std::uint8_t>(s.code));
   m.message(s.message.substr(0, 255));
@@ -112,6 +113,7 @@ GoalStatusInfo FromIdl(const msg::GoalStatus& m) {
   s.owner = m.owner().to_string();
   s.instance = m.instance().to_string();
   s.reply = m.reply();
+  s.request_id = m.request_id();
   s.state = static_cast<GoalState>(m.state());
   s.code = static_cast<ReasonCode>(m.code());
   s.message = m.message().to_string();

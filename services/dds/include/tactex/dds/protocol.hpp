@@ -66,6 +66,7 @@ struct GoalStatusInfo {
   std::string owner;      ///< the client that sent the goal (empty: not known to the answering instance)
   std::string instance;   ///< the service instance that wrote it
   bool reply = false;     ///< an answer to a command (cancel, fetch, status query), not a state change
+  std::uint32_t request_id = 0;  ///< in a reply: the command's request id
   GoalState state = GoalState::kAccepted;
   ReasonCode code = ReasonCode::kNone;
   std::string message;
