@@ -5,6 +5,7 @@
 //  3. control-loop step time with and without a stalled subscriber
 // Intraprocess delivery is switched off so samples cross the shared-memory
 // transport as between two processes.
+#include <cstdlib>
 #include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -252,6 +253,9 @@ void StalledSubscriber(int domain, double interval_ms) {
 // only (default all but result-cold, the result without the warm reserve);
 // `result-reader DOMAIN` is the result part's reader process (started by it)
 int main(int argc, char** argv) {
+  // service and client share this process: the benchmark's DDS traffic stays
+  // on this host (TACTEX_DDS_LOCALHOST=0 in the environment overrides)
+  setenv("TACTEX_DDS_LOCALHOST", "1", 0);
   auto want = [&](const char* part) {
     if (argc < 2) return true;
     for (int i = 1; i < argc; ++i)

@@ -137,6 +137,9 @@ double Batch(const Args& a, int slots) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // service and client share this process: the benchmark's DDS traffic stays
+  // on this host (TACTEX_DDS_LOCALHOST=0 in the environment overrides)
+  setenv("TACTEX_DDS_LOCALHOST", "1", 0);
   const Args a = Parse(argc, argv);
   if (a.startup > 0) {
     // start-up cost per goal: one-step stub goals, one at a time, send -> end

@@ -21,6 +21,11 @@
 
 namespace tactex::dds::test {
 
+// a test's DDS traffic stays on this host also when its binary is run by
+// hand, without ctest's environment (UDP on 127.0.0.1, shared memory);
+// the processes it spawns inherit it
+inline const bool kLocalhostOnly = setenv("TACTEX_DDS_LOCALHOST", "1", 0) == 0;
+
 using namespace std::chrono_literals;
 inline constexpr auto kWait = std::chrono::milliseconds(60000);
 

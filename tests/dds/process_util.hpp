@@ -61,6 +61,7 @@ inline Child Spawn(std::vector<std::string> args, const std::string& log) {
 struct BinaryTest {
   std::string bin = TACTEX_BINARY_DIR "/apps/";
   std::string dir, domain, name;
+  std::shared_ptr<std::vector<pid_t>> servers = std::make_shared<std::vector<pid_t>>();  // StartServer's
   explicit BinaryTest(const std::string& stem)
       : dir(TACTEX_BINARY_DIR "/reliability_" + stem + "_" + std::to_string(getpid())),
         domain(std::to_string(TestDomain())),
@@ -68,6 +69,16 @@ struct BinaryTest {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }
+  /// a server a failed assertion left running is killed with the test
+  ~BinaryTest() {
+    for (pid_t p : *servers)
+      if (kill(p, 0) == 0 && waitpid(p, nullptr, WNOHANG) == 0) {
+        kill(p, SIGKILL);
+        waitpid(p, nullptr, 0);
+      }
+  }
+  BinaryTest(const BinaryTest&) = delete;
+  BinaryTest& operator=(const BinaryTest&) = delete;
   /// tactex-server with these arguments, its log in dir/server.log (its goal
   /// state in dir/state, not in ~/.local/state), once it serves
   Child StartServer(std::vector<std::string> args) const {
@@ -77,6 +88,7 @@ struct BinaryTest {
     }
     args.insert(args.begin(), bin + "tactex-server");
     Child server = Spawn(args, dir + "/server.log");
+    servers->push_back(server.pid);
     EXPECT_TRUE(Eventually([&] { return Slurp(dir + "/server.log").find("serving on domain") != std::string::npos; }))
         << Slurp(dir + "/server.log");
     return server;
