@@ -310,16 +310,20 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   return end.state == dds::GoalState::kSucceeded ? 0 : (end.state == dds::GoalState::kCanceled ? 4 : 3);
 }
 
+// waits for the service; false (said on stderr) when it did not come
+bool Connected(dds::ExplorationClient& client, const Common& c, std::chrono::milliseconds wait) {
+  if (client.WaitForService(wait)) return true;
+  std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
+  return false;
+}
+
 // a goal's state at the instance that knows it (any client's goal: the
 // service replies to the asking client; no other client's payload comes)
 int Status(const Common& c, const std::string& goal_id) {
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   dds::ExplorationClient client(c.Client());
-  if (!client.WaitForService(5000ms)) {
-    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
-    return 2;
-  }
+  if (!Connected(client, c, 5000ms)) return 2;
   auto st = client.Command(id, dds::CommandKind::kStatus, 5000ms);
   if (!st || st->code == dds::ReasonCode::kUnknownGoal) {
     std::cout << "unknown goal " << goal_id << " (no instance of '" << c.service
@@ -340,10 +344,7 @@ int Fetch(const Common& c, const std::string& goal_id, const std::string& out_di
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   if (out_dir.empty()) throw std::invalid_argument("--out is required");
   dds::ExplorationClient client(c.Client());
-  if (!client.WaitForService(10000ms)) {
-    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
-    return 2;
-  }
+  if (!Connected(client, c, 10000ms)) return 2;
   auto st = client.Command(id, dds::CommandKind::kFetch, 10000ms);
   if (!st || st->code == dds::ReasonCode::kUnknownGoal) {
     std::cerr << "unknown goal " << goal_id << " (no instance of '" << c.service << "' knows it)\n";
@@ -381,10 +382,7 @@ int Cancel(const Common& c, const std::string& goal_id, const std::string& token
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   dds::ExplorationClient client(c.Client());
-  if (!client.WaitForService(5000ms)) {
-    std::cerr << "no service '" << c.service << "' on domain " << c.domain << "\n";
-    return 2;
-  }
+  if (!Connected(client, c, 5000ms)) return 2;
   auto st = client.Command(id, dds::CommandKind::kCancel, 10000ms, token);
   std::cout << goal_id << " " << (st ? dds::GoalStateName(st->state) : "no answer");
   if (st && st->code != dds::ReasonCode::kNone) std::cout << " (" << dds::ReasonCodeName(st->code) << "): " << st->message;

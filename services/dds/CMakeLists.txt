@@ -17,6 +17,7 @@ add_library(tactex_dds SHARED
   src/ownership.cpp
   src/exploration_service.cpp
   src/exploration_service_publish.cpp
+  src/exploration_service_commands.cpp
   src/exploration_client.cpp
   src/warm_heap_reserve.cpp
 )

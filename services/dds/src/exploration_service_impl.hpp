@@ -1,7 +1,8 @@
 #pragma once
 // Private: the goal server's state and threads (ExplorationService::Impl):
 // dispatcher thread (takes and validates requests, queues, starts goal
-// runners, cancels, retention; exploration_service.cpp), publisher thread
+// runners, retention; exploration_service.cpp; commands, cancels and lost
+// clients: exploration_service_commands.cpp), publisher thread
 // (drains the goal outboxes into the writers, ends goals, the state store;
 // exploration_service_publish.cpp), one runner thread per running goal.
 #include "tactex/dds/exploration_service.hpp"
