@@ -108,8 +108,7 @@ Status HardwareHandle::ReadJoints(JointState* out) {
   return Track(Barrier(name_, "ReadJoints", [&] { return loaded_.backend->joints()->ReadJoints(out); }));
 }
 
-Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
-  if (Status s = Require(State::kActive, "WriteJoints"); !s.ok()) return s;
+Status HardwareHandle::CheckJoints(const JointCommand& cmd) const {
   const auto n = static_cast<size_t>(hand_->num_dofs());
   if (cmd.mode.size() != n || static_cast<size_t>(cmd.target.size()) != n ||
       static_cast<size_t>(cmd.max_effort.size()) != n) {
@@ -118,6 +117,12 @@ Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
   if (!cmd.target.allFinite() || !cmd.max_effort.allFinite()) {
     return Status::InvalidArgument("JointCommand: target or max_effort is not finite");
   }
+  return Status::Ok();
+}
+
+Status HardwareHandle::WriteJoints(const JointCommand& cmd) {
+  if (Status s = Require(State::kActive, "WriteJoints"); !s.ok()) return s;
+  if (Status s = CheckJoints(cmd); !s.ok()) return s;
   return Track(Barrier(name_, "WriteJoints", [&] { return loaded_.backend->joints()->WriteJoints(cmd); }));
 }
 
@@ -126,8 +131,7 @@ Status HardwareHandle::ReadPads(std::vector<PadReading>* out) {
   return Track(Barrier(name_, "ReadPads", [&] { return loaded_.backend->pads()->ReadPads(out); }));
 }
 
-Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
-  if (Status s = Require(State::kActive, "WriteCartesian"); !s.ok()) return s;
+Status HardwareHandle::CheckCartesian(const CartesianCommand& cmd) const {
   for (const auto& r : cmd.rcps) {
     if (r.rcp < 0 || r.rcp >= static_cast<int>(hand_->rcps().size())) {
       return Status::InvalidArgument("CartesianCommand: rcp index " + std::to_string(r.rcp) + " out of range [0, " +
@@ -136,12 +140,37 @@ Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
     if (!r.v_W.allFinite() || !std::isfinite(r.max_force)) {
       return Status::InvalidArgument("CartesianCommand: velocity of rcp '" + hand_->rcps()[r.rcp].name + "' is not finite");
     }
+    if (!(r.weight > 0.0) || !std::isfinite(r.weight) || r.priority < -1) {
+      return Status::InvalidArgument("CartesianCommand: rcp '" + hand_->rcps()[r.rcp].name +
+                                     "' needs weight > 0 and priority >= -1");
+    }
   }
   if (cmd.palm.enabled && (!cmd.palm.n_target_W.allFinite() || cmd.palm.n_target_W.norm() < 1e-9)) {
     return Status::InvalidArgument("CartesianCommand: palm.n_target_W must be a finite non-zero vector");
   }
+  return Status::Ok();
+}
+
+Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
+  if (Status s = Require(State::kActive, "WriteCartesian"); !s.ok()) return s;
+  if (Status s = CheckCartesian(cmd); !s.ok()) return s;
   CartesianInterface* c = loaded_.backend->cartesian();
   return Track(Barrier(name_, "WriteCartesian", [&] { return c ? c->WriteCartesian(cmd) : ik_->WriteCartesian(cmd); }));
+}
+
+Status HardwareHandle::Write(const MotionCommand& cmd) {
+  if (Status s = Require(State::kActive, "Write"); !s.ok()) return s;
+  if (Status s = CheckCartesian(cmd.cartesian); !s.ok()) return s;
+  const bool joints = !cmd.joints.mode.empty();
+  if (joints) {
+    if (Status s = CheckJoints(cmd.joints); !s.ok()) return s;
+  }
+  CartesianInterface* c = loaded_.backend->cartesian();
+  if (!c) return Track(Barrier(name_, "WriteJoints", [&] { return ik_->Write(cmd); }));
+  if (Status s = Track(Barrier(name_, "WriteCartesian", [&] { return c->WriteCartesian(cmd.cartesian); })); !s.ok())
+    return s;
+  if (!joints) return Status::Ok();
+  return Track(Barrier(name_, "WriteJoints", [&] { return loaded_.backend->joints()->WriteJoints(cmd.joints); }));
 }
 
 Status HardwareHandle::Advance() {

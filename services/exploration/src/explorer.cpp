@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "explorer_io.hpp"
 
@@ -14,6 +15,14 @@ namespace {
 // [1/s] large reconfiguration: RCP velocity per metre from its start position,
 // and finger joint rate per radian from its start angle (FingerReturnCommand)
 constexpr double kLargeGain = 2.0;
+
+// a joint command without Cartesian tasks: a native backend's virtual
+// actuators are released
+hal::MotionCommand JointsOnly(hal::JointCommand joints) {
+  hal::MotionCommand m;
+  m.joints = std::move(joints);
+  return m;
+}
 }  // namespace
 
 Explorer::Explorer(hal::HardwareHandle& hw, ExplorationParams params, ObjectEstimate estimate)
@@ -64,7 +73,6 @@ Status Explorer::Initialise() {
   start_rcp_W_.clear();
   for (int r : io_->finger_rcps) start_rcp_W_.push_back(kin.RcpPosition(ks_start, r));
   start_rcp_W_.push_back(kin.RcpPosition(ks_start, hw_.hand().tcp_rcp()));
-  start_palm_n_W_ = kin.PalmNormal(ks_start);
   const int total = params_.init.move_steps + params_.init.settle_steps;
   for (int k = 1; k <= total; ++k) {
     if (cancel_.load()) break;
@@ -79,10 +87,7 @@ Status Explorer::Initialise() {
 }
 
 Status Explorer::WriteJointTarget(const Eigen::VectorXd& q) {
-  if (hw_.has_native_cartesian()) {
-    if (Status s = hw_.WriteCartesian(hal::CartesianCommand{}); !s.ok()) return s;
-  }
-  return hw_.WriteJoints(hal::JointCommand::Uniform(hal::JointCommand::Mode::kPosition, q));
+  return hw_.Write(JointsOnly(hal::JointCommand::Uniform(hal::JointCommand::Mode::kPosition, q)));
 }
 
 StepOutcome Explorer::Step() {
@@ -160,45 +165,30 @@ Status Explorer::ReadAndBuildInput(ControlInput* in, std::vector<Eigen::Vector3d
 }
 
 Status Explorer::WriteExploration(const ControlOutput& out) {
-  if (hw_.has_native_cartesian()) {
-    if (Status s = hw_.WriteCartesian(io_->Cartesian(out)); !s.ok()) return s;
-    return hw_.WriteJoints(io_->CouplingCommand(q_now_));
-  }
-  // joint-only backend: IK of the RCP tasks + palm task, plus the coupling
-  return hw_.WriteJoints(io_->JointVelocityCommand(hw_.kinematics(), q_now_, out));
+  hal::MotionCommand m;
+  m.cartesian = io_->Cartesian(out);
+  m.joints = io_->CouplingCommand(q_now_);
+  return hw_.Write(m);
 }
 
 Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& rcp_p) {
-  // IV.E: back to the initial configuration by trajectory control
-  const int k = detector_.steps_in_mode();
-  if (hw_.has_native_cartesian()) {
-    // through the same force-limited actuators as the exploration: the TCP
-    // toward where the start configuration puts it, the palm to its start
-    // normal, and the fingers either opened by force-limited joint motors
-    // (large_open_fingers) or each RCP pulled toward its start position.
-    // Switching a hand pressed onto the object to joint position control
-    // instead snapped the sim's light finger bodies past 5 m/s.
-    const VelocityParams& vp = params_.velocity;
+  // IV.E: back to the initial configuration, by velocity-limited and
+  // force-limited joint motors toward it (a trajectory in joint space that a
+  // hand pressed onto the object cannot snap through), the fingers either
+  // opened by their joints (large_open_fingers) or each RCP pulled toward its
+  // start position by its Cartesian task
+  hal::MotionCommand m;
+  const bool open_fingers = params_.deadlock.large_open_fingers;
+  m.joints = io_->ReturnCommand(q_now_, q_start_, kLargeGain, open_fingers);
+  if (!open_fingers) {
     ControlOutput out;
     for (std::size_t i = 0; i + 1 < start_rcp_W_.size(); ++i)
       out.v_rcp_W.push_back(
-          VelocityFromGradient(-kLargeGain * (start_rcp_W_[i] - rcp_p[i]), 1.0, vp.v_max_rcp));
-    out.v_tcp_W =
-        VelocityFromGradient(-kLargeGain * (start_rcp_W_.back() - rcp_p.back()), 1.0, vp.v_max_tcp);
-    out.has_palm_target = params_.palm.enabled;
-    out.palm_target_W = start_palm_n_W_;
-    hal::CartesianCommand c = io_->Cartesian(out);
-    if (params_.deadlock.large_open_fingers) {
-      // the fingers open by their joints; only the TCP's actuator stays
-      c.rcps.erase(c.rcps.begin(), c.rcps.end() - 1);
-      if (Status s = hw_.WriteCartesian(c); !s.ok()) return s;
-      return hw_.WriteJoints(io_->FingerReturnCommand(q_now_, q_start_, kLargeGain));
-    }
-    if (Status s = hw_.WriteCartesian(c); !s.ok()) return s;
-    return hw_.WriteJoints(io_->CouplingCommand(q_now_));
+          VelocityFromGradient(-kLargeGain * (start_rcp_W_[i] - rcp_p[i]), 1.0, params_.velocity.v_max_rcp));
+    m.cartesian = io_->Cartesian(out);
+    m.cartesian.rcps.pop_back();  // the TCP goes by the arm's joints
   }
-  const double a = std::min(1.0, k / (0.8 * params_.deadlock.large_steps));
-  return WriteJointTarget(io_->q_from + a * (q_start_ - io_->q_from));
+  return hw_.Write(m);
 }
 
 void Explorer::HandleTransition(DeadlockDetector::Transition t) {
@@ -223,7 +213,6 @@ void Explorer::HandleTransition(DeadlockDetector::Transition t) {
     case T::kLargeStart:
       ev.kind = K::kLargeStart;
       state_ = ControlState::kLargeReconfiguring;
-      io_->q_from = q_now_;
       ++result_.reconfigurations_large;
       break;
     case T::kLargeEnd:
@@ -271,10 +260,7 @@ void Explorer::Finish(TerminationReason reason, const std::string& message) {
   finished_ = true;
   state_ = ControlState::kFinished;
   // leave the hand still (best effort; a faulted handle refuses)
-  if (hw_.state() == hal::HardwareHandle::State::kActive) {
-    if (hw_.has_native_cartesian()) hw_.WriteCartesian(hal::CartesianCommand{});
-    hw_.WriteJoints(io_->StopCommand());
-  }
+  if (hw_.state() == hal::HardwareHandle::State::kActive) hw_.Write(JointsOnly(io_->StopCommand()));
   result_.reason = reason;
   result_.message = message;
   result_.steps = step_;

@@ -62,8 +62,7 @@ void Explorer::Io::BuildInput(const hal::Kinematics& kin, const Eigen::VectorXd&
   ks = kin.Forward(q);
   in->step = step;
   in->p_tcp_W = kin.RcpPosition(ks, hand.tcp_rcp());
-  palm_n_W = kin.PalmNormal(ks);
-  in->palm_n_W = palm_n_W;
+  in->palm_n_W = kin.PalmNormal(ks);
   in->fingers.clear();
   rcp_p->clear();
   for (int r : finger_rcps) {
@@ -96,9 +95,13 @@ Speeds Explorer::Io::MeasureSpeeds(const std::vector<Eigen::Vector3d>& p, double
 
 hal::CartesianCommand Explorer::Io::Cartesian(const ControlOutput& out) const {
   hal::CartesianCommand c;
+  // through the IK as the simulation's virtual actuators act, from strong to
+  // weak: the TCP (30 N), the fingertips by their weights, the palm's pitch
+  // and roll in what is left (its 3 N m give way to the fingertips' lever)
   for (std::size_t i = 0; i < finger_rcps.size(); ++i)
-    c.rcps.push_back({finger_rcps[i], out.v_rcp_W[i], params.velocity.rcp_max_force});
-  c.rcps.push_back({hand.tcp_rcp(), out.v_tcp_W, params.velocity.tcp_max_force});
+    c.rcps.push_back({finger_rcps[i], out.v_rcp_W[i], params.velocity.rcp_max_force,
+                      params.velocity.finger_weights[i] + 0.5, 1});
+  c.rcps.push_back({hand.tcp_rcp(), out.v_tcp_W, params.velocity.tcp_max_force, 1.0, 0});
   // IV.F: force-limited palm orientation control
   c.palm.enabled = out.has_palm_target;
   c.palm.n_target_W = out.palm_target_W;
@@ -124,51 +127,24 @@ hal::JointCommand Explorer::Io::CouplingCommand(const Eigen::VectorXd& q) const 
   return c;
 }
 
-hal::JointCommand Explorer::Io::FingerReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target,
-                                                    double gain) const {
-  hal::JointCommand c = Empty(hand.num_dofs());
-  const double w = params.coupling.omega_max;
-  for (int d : hand.finger_dofs()) {
+hal::JointCommand Explorer::Io::ReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target,
+                                              double gain, bool fingers) const {
+  hal::JointCommand c = fingers ? Empty(hand.num_dofs()) : CouplingCommand(q);
+  const Eigen::VectorXd vmax = hand.VelocityLimits();
+  std::vector<bool> finger(static_cast<std::size_t>(hand.num_dofs()), false);
+  for (int d : hand.finger_dofs()) finger[d] = true;
+  for (int d = 0; d < hand.num_dofs(); ++d) {
+    if (finger[d] && !fingers) continue;
+    const double w = finger[d] ? params.coupling.omega_max : vmax[d];
     c.mode[d] = Mode::kVelocity;
     c.target[d] = std::clamp(gain * (q_target[d] - q[d]), -w, w);
-    c.max_effort[d] = params.coupling.F0;
+    c.max_effort[d] = finger[d] ? params.coupling.F0 : 0.0;
   }
   return c;
 }
 
 hal::JointCommand Explorer::Io::StopCommand() const {
   return hal::JointCommand::Uniform(Mode::kVelocity, Eigen::VectorXd::Zero(hand.num_dofs()));
-}
-
-hal::JointCommand Explorer::Io::JointVelocityCommand(const hal::Kinematics& kin,
-                                                     const Eigen::VectorXd& q,
-                                                     const ControlOutput& out) const {
-  // as the simulation's virtual actuators, from strong to weak: the TCP first
-  // (30 N), the fingertips in the joint motion that leaves free, the palm's
-  // pitch and roll in what is left (its 3 N m give way to the fingertips'
-  // lever). The stub's six analytic scenes, five start poses: mean coverage
-  // 0.959 (all on one level, the TCP weighted 2: 0.617)
-  std::vector<hal::RcpVelocityTask> tasks;
-  for (std::size_t i = 0; i < finger_rcps.size(); ++i)
-    tasks.push_back({finger_rcps[i], out.v_rcp_W[i], params.velocity.finger_weights[i] + 0.5, 1});
-  tasks.push_back({hand.tcp_rcp(), out.v_tcp_W, 1.0, 0});
-  hal::PalmOrientationTask palm;
-  palm.priority = 2;
-  if (out.has_palm_target) {
-    const Eigen::Vector3d& n = palm_n_W;  // of the reading that built the input
-    const Eigen::Vector3d axis = n.cross(out.palm_target_W);
-    const double angle = std::atan2(axis.norm(), n.dot(out.palm_target_W));
-    if (axis.norm() > 1e-9) palm.w_W = params.palm.gain * angle * axis.normalized();
-  }
-  hal::DifferentialIkParams ik;
-  ik.dt = params.control_period;
-  Eigen::VectorXd qd = kin.SolveVelocities(ks, tasks, out.has_palm_target ? &palm : nullptr, ik);
-  const hal::JointCommand coupling = CouplingCommand(q);
-  for (int d = 0; d < hand.num_dofs(); ++d)
-    if (coupling.mode[d] == Mode::kVelocity) qd[d] += coupling.target[d];
-  const Eigen::VectorXd vmax = hand.VelocityLimits();
-  qd = qd.cwiseMax(-vmax).cwiseMin(vmax);
-  return hal::JointCommand::Uniform(Mode::kVelocity, qd);
 }
 
 }  // namespace tactex::exploration

@@ -24,24 +24,24 @@ struct Explorer::Io {
   /// calls ago (net displacement over the elapsed time).
   Speeds MeasureSpeeds(const std::vector<Eigen::Vector3d>& rcp_p, double dt);
 
+  /// The RCP tasks (fingers, then the TCP) and the palm target of `out`,
+  /// with the weights and priority levels the IK adapter uses on a joint-only
+  /// backend: the TCP first, the fingertips in the motion it leaves free.
   hal::CartesianCommand Cartesian(const ControlOutput& out) const;
   hal::JointCommand CouplingCommand(const Eigen::VectorXd& q) const;
   hal::JointCommand StopCommand() const;
-  /// Force-limited velocity motors on the finger joints toward q_target
-  /// (gain [1/s], at most coupling.omega_max, effort coupling.F0); others free.
-  hal::JointCommand FingerReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target,
-                                        double gain) const;
-  hal::JointCommand JointVelocityCommand(const hal::Kinematics& kin, const Eigen::VectorXd& q,
-                                         const ControlOutput& out) const;
-
+  /// Velocity motors on every joint toward q_target (gain [1/s]): the finger
+  /// joints at most coupling.omega_max with effort coupling.F0, the others at
+  /// most their URDF velocity limit with their URDF effort. With
+  /// fingers = false the finger joints follow CouplingCommand instead.
+  hal::JointCommand ReturnCommand(const Eigen::VectorXd& q, const Eigen::VectorXd& q_target, double gain,
+                                  bool fingers) const;
   const hal::HandDescription& hand;
   const ExplorationParams& params;
   std::vector<int> finger_rcps;  ///< RCP index per input finger (thumb..little order)
   Eigen::VectorXd coupling_k;    ///< k_j per finger dof (hand.finger_dofs() order)
   SpeedMeter speed_meter;  ///< over deadlock.speed_window_steps periods
   hal::KinematicsState ks;             ///< of the last reading
-  Eigen::Vector3d palm_n_W = Eigen::Vector3d::UnitZ();  ///< palm normal of the last reading
-  Eigen::VectorXd q_from;               ///< where a large reconfiguration started
 };
 
 }  // namespace tactex::exploration

@@ -19,7 +19,8 @@ class DifferentialIkAdapter;
 /// Any call in the wrong state returns Status::WrongState and does nothing.
 /// A backend fault moves the handle to kFault; only Deactivate is allowed then.
 /// Cartesian commands go to the backend's native capability when it has one,
-/// otherwise through a differential IK adapter over the joint interface.
+/// otherwise through a differential IK adapter over the joint interface; a
+/// controller writes MotionCommands and never needs to know which.
 class HardwareHandle final {
  public:
   enum class State { kUnconfigured, kInactive, kActive, kFault };
@@ -49,6 +50,9 @@ class HardwareHandle final {
   Status WriteJoints(const JointCommand& cmd);
   Status ReadPads(std::vector<PadReading>* out);
   Status WriteCartesian(const CartesianCommand& cmd);
+  /// The period's command: tasks and joint command (MotionCommand); on a
+  /// native backend the Cartesian part is written first, then the joints.
+  Status Write(const MotionCommand& cmd);
   Status Advance();
   double Now() const;
   void EnableAdvanceTiming(bool on) { timing_on_ = on; }
@@ -70,6 +74,8 @@ class HardwareHandle final {
 
  private:
   Status Require(State s, const char* call) const;
+  Status CheckJoints(const JointCommand& cmd) const;
+  Status CheckCartesian(const CartesianCommand& cmd) const;
   Status Track(Status s);  // moves to kFault on backend faults
 
   LoadedBackend loaded_;
@@ -87,11 +93,16 @@ class HardwareHandle final {
 const char* StateName(HardwareHandle::State s);
 
 /// Realises Cartesian commands on a joint-only backend: reads joint state,
-/// solves the damped-least-squares differential IK, writes joint velocities.
+/// solves the damped-least-squares differential IK (the RCP tasks by their
+/// priority levels and weights, the palm's orientation last), writes joint
+/// velocities. The one IK policy for every joint-only backend.
 class DifferentialIkAdapter final : public CartesianInterface {
  public:
   DifferentialIkAdapter(const Kinematics& kin, JointInterface* joints, DifferentialIkParams p = {});
   Status WriteCartesian(const CartesianCommand& cmd) override;
+  /// As MotionCommand describes for a joint-only backend; `cmd` is valid
+  /// (checked by the handle). A non-finite joint state or solution: kFault.
+  Status Write(const MotionCommand& cmd);
 
  private:
   const Kinematics& kin_;

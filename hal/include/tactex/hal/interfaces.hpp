@@ -45,6 +45,13 @@ struct RcpVelocityCommand {
   int rcp = -1;                                   ///< index into HandDescription::rcps()
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< [m/s]
   double max_force = 0.0;                         ///< [N], <= 0: backend default
+  /// How the differential-IK adapter trades this task off against the others
+  /// on a joint-only backend (a native backend's actuators each apply their
+  /// own force limit and ignore both): the weight within its priority level
+  /// (> 0), and the level, 0 served first, each level in the joint motion the
+  /// lower ones leave free; -1: 0 for the TCP, 1 for every other RCP.
+  double weight = 1.0;
+  int priority = -1;
 };
 
 /// Force-limited palm orientation target (paper IV.F).
@@ -58,6 +65,19 @@ struct PalmOrientationCommand {
 struct CartesianCommand {
   std::vector<RcpVelocityCommand> rcps;
   PalmOrientationCommand palm;
+};
+
+/// What a controller commands for one control period, the same for every
+/// backend: Cartesian tasks and a joint-space command beside them. A backend
+/// with native Cartesian control realises the tasks by its virtual actuators
+/// and drives the joint command by its joint motors. On a joint-only backend
+/// the differential-IK adapter solves the tasks for joint velocities, adds the
+/// joint command's velocity entries to them (their effort limits do not
+/// apply), takes its position entries as they are, and clamps the velocities
+/// to the URDF limits. `joints` empty (no entries): no joint command.
+struct MotionCommand {
+  CartesianCommand cartesian;
+  JointCommand joints;
 };
 
 /// Joint state read and joint command write.

@@ -83,7 +83,6 @@ class Explorer {
   double last_time_ = 0.0;
   Eigen::VectorXd q_start_;
   std::vector<Eigen::Vector3d> start_rcp_W_;  ///< RCPs at q_start_ (fingers, then TCP)
-  Eigen::Vector3d start_palm_n_W_ = Eigen::Vector3d::UnitZ();  ///< palm normal at q_start_
   Eigen::VectorXd q_now_;
   ExplorationResult result_;
   std::vector<FingerState> finger_states_;
