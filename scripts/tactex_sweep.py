@@ -18,20 +18,14 @@ control period. One run of a 2500-step exploration is a sample of a chaotic proc
 import argparse
 import collections
 import concurrent.futures as cf
+import json
 import os
-import re
 import statistics
 import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL_IN_BUILD = os.path.join("services", "exploration", "tactex_explore_scene")
-RUN_LINE = re.compile(r"reconfigurations (\d+) small \+ (\d+) large")
-COVERAGE = re.compile(r"coverage ([\d.]+)")
-MEAN_DIST = re.compile(r"mean dist ([\d.]+) mm")
-CHAMFER = re.compile(r"chamfer ([\d.]+) mm")
-MAX_DIST = re.compile(r"max dist ([\d.]+) mm")
-PHYSICS = re.compile(r"backend Advance: \d+ periods, CPU ([\d.]+) us mean")
 # one run's figures (None for a failed run); distances in mm, physics in us per period
 Run = collections.namedtuple("Run", "scene standoff coverage reconfigurations mean_dist max_dist chamfer physics")
 
@@ -41,8 +35,8 @@ def parse_args():
     ap.add_argument("--params", default="", help="overrides by dotted name, comma-separated")
     ap.add_argument("--sim-options", default="", help="backend options (YAML flow map)")
     ap.add_argument("--backend", default="sim", choices=["sim", "stub"],
-                    help="sim (ODE) or stub (kinematic, analytic objects only; give --sim-options "
-                         "\"{time_scale: 0}\" to run it unpaced)")
+                    help="sim (ODE) or stub (kinematic, analytic objects only; unpaced unless "
+                         "--sim-options says otherwise)")
     ap.add_argument("--standoffs", default="0.054,0.057,0.060,0.063,0.066",
                     help="initial TCP standoffs [m], comma-separated")
     ap.add_argument("--jobs", type=int, default=2)
@@ -76,16 +70,22 @@ def scenes():
 
 def run_one(args, scene, standoff):
     params = "init.standoff=%g" % standoff + ("," + args.params if args.params else "")
-    env = dict(os.environ, TACTEX_PARAMS=params, TACTEX_SIM_OPTIONS=args.sim_options)
-    p = subprocess.run([args.tool, scene, str(args.steps), args.backend], env=env, capture_output=True, text=True)
-    cov, nr = COVERAGE.search(p.stdout), RUN_LINE.search(p.stdout)
-    if p.returncode != 0 or cov is None or nr is None:
+    cmd = [args.tool, scene, "--steps", str(args.steps), "--backend", args.backend, "--param", params]
+    if args.sim_options:
+        cmd += ["--backend-options", args.sim_options]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        rep = json.loads(p.stdout)
+        quality = rep["quality"]
+    except (ValueError, KeyError):
+        rep, quality = None, None
+    if p.returncode != 0 or quality is None:
         sys.stderr.write("%s standoff %g failed (rc %d): %s%s\n" %
                          (scene, standoff, p.returncode, p.stdout[-300:], p.stderr[-300:]))
         return Run(scene, standoff, None, None, None, None, None, None)
-    figure = [float(m.group(1)) if m else float("nan")
-              for m in (rx.search(p.stdout) for rx in (MEAN_DIST, MAX_DIST, CHAMFER, PHYSICS))]
-    return Run(scene, standoff, float(cov.group(1)), int(nr.group(1)) + int(nr.group(2)), *figure)
+    physics = rep.get("advance", {}).get("cpu_mean_us", float("nan"))
+    return Run(scene, standoff, quality["coverage"], rep["reconfigurations_small"] + rep["reconfigurations_large"],
+               quality["mean_distance_mm"], quality["max_distance_mm"], quality["chamfer_mm"], physics)
 
 
 def mean(runs, field):

@@ -14,6 +14,7 @@ add_library(tactex_exploration SHARED
   src/naive_strategy.cpp
   src/explorer.cpp
   src/explorer_io.cpp
+  src/run.cpp
   src/object_estimate.cpp
   src/evaluation.cpp
   src/cloud_io.cpp
@@ -37,6 +38,7 @@ endif()
 # tuning / evaluation tool over the scenes library (not installed)
 if(TARGET tactex::scenes)
   add_executable(tactex_explore_scene bench/explore_scene.cpp)
-  target_link_libraries(tactex_explore_scene PRIVATE tactex::exploration tactex::scenes)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(tactex_explore_scene PRIVATE tactex::exploration tactex::scenes nlohmann_json::nlohmann_json)
   target_compile_definitions(tactex_explore_scene PRIVATE TACTEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -3,7 +3,7 @@ tactex_add_test(tactex_exploration_unit_tests
   LIBS tactex::exploration)
 
 tactex_add_test(tactex_exploration_integration_tests
-  SOURCES explorer_test.cpp
+  SOURCES explorer_test.cpp run_test.cpp
   LIBS tactex::exploration
   TIMEOUT 600)
 add_dependencies(tactex_exploration_integration_tests tactex_backend_stub)

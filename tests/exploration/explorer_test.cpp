@@ -12,6 +12,7 @@
 
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/explorer.hpp"
+#include "tactex/exploration/run.hpp"
 #include "tactex/exploration/source_model.hpp"
 #include "tactex/exploration/naive_strategy.hpp"
 #include "tactex/exploration/object_estimate.hpp"
@@ -36,7 +37,7 @@ hal::ObjectSpec SphereInFront(const hal::HandDescription& hand, double r) {
 }
 
 struct Recorder : ExplorationObserver {
-  int progress = 0, contacts = 0, finished = 0, events = 0;
+  int progress = 0, contacts = 0, finished = 0, starts = 0, ends = 0;
   int last_step = -1;
   bool steps_increase = true;
   void OnProgress(const ProgressSample& p) override {
@@ -45,7 +46,10 @@ struct Recorder : ExplorationObserver {
     ++progress;
   }
   void OnContacts(const std::vector<ContactPoint>& c) override { contacts += static_cast<int>(c.size()); }
-  void OnReconfiguration(const ReconfigurationEvent&) override { ++events; }
+  void OnReconfiguration(const ReconfigurationEvent& e) override {
+    const bool start = e.kind == ReconfigurationEvent::Kind::kSmallStart || e.kind == ReconfigurationEvent::Kind::kLargeStart;
+    ++(start ? starts : ends);
+  }
   void OnFinished(const ExplorationResult&) override { ++finished; }
 };
 
@@ -100,10 +104,9 @@ TEST_F(StubExploration, EndsWithContactsOnTheSphereSurface) {
   EXPECT_EQ(rec.progress, r.steps);
   EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
   EXPECT_TRUE(rec.steps_increase);
-  // every start has its end, but for one still open when the budget ran out
-  EXPECT_EQ(rec.events, 2 * (r.reconfigurations_small + r.reconfigurations_large) -
-                            (ex.state() == ControlState::kFinished ? 0 : 1))
-      << "small " << r.reconfigurations_small << " large " << r.reconfigurations_large;
+  // every start counted, each with its end but for one still open when the budget ran out
+  EXPECT_EQ(rec.starts, r.reconfigurations_small + r.reconfigurations_large);
+  EXPECT_TRUE(rec.ends == rec.starts || rec.ends + 1 == rec.starts) << rec.starts << " starts, " << rec.ends << " ends";
 }
 
 TEST_F(StubExploration, CancelEndsTheRunCleanlyWithWhatItHas) {
@@ -227,7 +230,7 @@ TEST_F(StubExploration, NaiveStrategyProducesContactsOnTheSphere) {
   for (const ContactPoint& cp : r.cloud) EXPECT_NEAR((cp.p_W - c).norm(), 0.05, 1e-3);
   EXPECT_LT(static_cast<int>(r.attractive_remaining.size()), r.attractive_initial);
   EXPECT_EQ(r.reconfigurations_small + r.reconfigurations_large, 0);
-  EXPECT_EQ(rec.events, 0);
+  EXPECT_EQ(rec.starts + rec.ends, 0);
   EXPECT_EQ(rec.contacts, static_cast<int>(r.cloud.size()));
   // the targets are grid points of P_a
   ASSERT_EQ(ex.naive()->targets().size(), 5u);
@@ -288,20 +291,11 @@ namespace {
 // simulation (the poses of scenes sphere_r50_close,
 // cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
 // receiver_close_horizontal), 2500 steps with the default parameters, five
-// start poses. Each floor is set below the mean this test's own runs really
-// reach (0.948, 0.924, 0.856 and 0.913 since the simulation's 16 solver
-// iterations with erp 0.7; the scenes through the service differ,
-// docs/RESULTS.md: the pose's float rounding differs, and one run is a sample
-// of a chaotic process), by about the standard deviation of a five-pose mean
-// (0.03-0.05). Earlier floors: sphere and r3 l9 cylinder 0.76 and 0.66 until
-// erp 0.6, keep_speed and the TCP goal around the object, 0.80 and 0.71
-// until k_cs_perp 3, 0.82 and 0.78 until the speed limits 0.10 / 0.04 m/s and
-// the grid refinement, 0.87 and 0.80 until the large reconfiguration opened
-// the fingers by their joints, 0.87 and 0.83 (receiver 0.80) until the outer
-// cell layer, 0.90 / 0.87 / 0.74 (long cylinder) / 0.85 (receiver) until the
-// simulation's 16 iterations (reached 0.936 / 0.905 / 0.780 / 0.887). The long
-// cylinder has a floor since that layer (its five runs here now spread
-// 0.80-0.93).
+// start poses, run by RunExploration as the service runs a goal. Each floor is
+// set below the mean this test's own runs reach (0.948, 0.924, 0.856 and
+// 0.913; the scenes through the service differ, docs/RESULTS.md: the pose's
+// float rounding differs, and one run is a sample of a chaotic process), by
+// about the standard deviation of a five-pose mean (0.03-0.05).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
@@ -352,25 +346,22 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   double sum = 0.0;
   const double standoffs[] = {0.054, 0.057, 0.060, 0.063, 0.066};
   for (double standoff : standoffs) {
-    auto hw = std::make_unique<hal::HardwareHandle>(hal::PluginLoader().Load("sim"));
-    hal::BackendConfig cfg;
-    cfg.hand = Hand();
-    ASSERT_TRUE(hw->SetObject(c.object).ok());
-    ASSERT_TRUE(hw->Configure(cfg).ok());
-    ASSERT_TRUE(hw->Activate().ok());
-    ExplorationParams params;
-    params.init.standoff = standoff;
+    RunSpec spec;
+    spec.backend = "sim";
+    spec.hand = Hand();
+    spec.object = c.object;
+    spec.params.init.standoff = standoff;
     const bool mesh = c.object.kind == hal::ObjectSpec::Kind::kMesh;
-    Explorer ex(*hw, params, mesh ? EstimateFromMeshFile(c.object) : EstimateFromObject(c.object));
-    ASSERT_TRUE(ex.Run().ok());
-    ASSERT_NE(hw->ground_truth(), nullptr);
-    const CloudQuality q = EvaluateCloud(ex.result().cloud, *hw->ground_truth());
+    spec.estimate = mesh ? EstimateFromMeshFile(c.object) : EstimateFromObject(c.object);
+    const RunReport rep = RunExploration(spec, hal::PluginLoader(), {});
+    ASSERT_TRUE(rep.ok()) << RunStageName(rep.stage) << ": " << rep.status.ToString() << rep.thrown;
+    ASSERT_TRUE(rep.quality.has_value()) << "the sim has a ground truth";
+    const CloudQuality& q = *rep.quality;
     std::printf("%s standoff %.3f: coverage %.3f\n", c.name, standoff, q.coverage);
     sum += q.coverage;
-    EXPECT_EQ(ex.result().steps, 2500);  // the full budget, P_a does not end it
+    EXPECT_EQ(rep.result.steps, 2500);  // the full budget, P_a does not end it
     EXPECT_LT(q.mean_distance, 0.002);
-    EXPECT_LE(ex.result().reconfigurations_small + ex.result().reconfigurations_large,
-              c.max_reconfigurations);
+    EXPECT_LE(rep.result.reconfigurations_small + rep.result.reconfigurations_large, c.max_reconfigurations);
   }
   const double mean = sum / std::size(standoffs);
   RecordProperty("mean_coverage", std::to_string(mean));

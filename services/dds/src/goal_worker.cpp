@@ -3,9 +3,7 @@
 #include <chrono>
 #include <time.h>
 
-#include "tactex/exploration/evaluation.hpp"
-#include "tactex/exploration/explorer.hpp"
-#include "tactex/hal/hardware_handle.hpp"
+#include "tactex/exploration/run.hpp"
 
 namespace tactex::dds::detail {
 namespace {
@@ -113,72 +111,42 @@ void GoalWorker::Finish(GoalResult r) {
 
 GoalResult GoalWorker::Execute() {
   const auto t0 = Clock::now();
-  hal::HardwareHandle hw(env_.loader->Load(env_.backend));
-  hal::BackendConfig cfg;
-  cfg.hand = env_.hand;
-  cfg.control_period_s = env_.control_period_s;
-  cfg.options_yaml = env_.backend_options_yaml;
-  hal::Status st = hw.SetObject(goal_.spec.object);
-  if (st.ok()) st = hw.Configure(cfg);
-  if (!st.ok()) {
-    const ReasonCode c = st.code() == hal::Status::Code::kUnsupported ? ReasonCode::kUnsupported
-                                                                       : ReasonCode::kBackendFault;
-    return Aborted(c, "backend configure: " + st.ToString());
-  }
-  st = hw.Activate();
-  if (!st.ok()) return Aborted(ReasonCode::kBackendFault, "backend activate: " + st.ToString());
-
-  exploration::Explorer explorer(hw, goal_.params, goal_.estimate);
+  exploration::RunSpec spec;
+  spec.backend = env_.backend;
+  spec.backend_options_yaml = env_.backend_options_yaml;
+  spec.hand = env_.hand;
+  spec.object = goal_.spec.object;
+  spec.estimate = goal_.estimate;
+  spec.params = goal_.params;
+  spec.params.control_period = env_.control_period_s;
+  spec.evaluate = env_.evaluate_quality;
   Observer observer(box_.get(), notify_, env_);
-  explorer.AddObserver(&observer);
-  {
-    std::lock_guard<std::mutex> lock(box_->mutex);
-    box_->executing = true;
-  }
-  notify_();
-
-  if (env_.on_advance) hw.SetAdvanceCallback(env_.on_advance);
-  double sum_us = 0.0, max_us = 0.0;
-  int timed = 0;
-  exploration::StepOutcome out;
-  std::string thrown;  // an exception out of the backend or the controller
-  while (true) {
-    if (cancel_.load() || abort_.is_set()) explorer.RequestCancel();
-    const auto s0 = Clock::now();
-    try {
-      out = explorer.Step();
-    } catch (const std::exception& e) {
-      thrown = e.what();
-    } catch (...) {
-      thrown = "unknown exception";
+  exploration::RunHooks hooks;
+  hooks.on_start = [&](hal::HardwareHandle&, exploration::Explorer&) {
+    {
+      std::lock_guard<std::mutex> lock(box_->mutex);
+      box_->executing = true;
     }
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - s0).count();
-    sum_us += us;
-    max_us = std::max(max_us, us);
-    ++timed;
-    if (!thrown.empty() || out.finished || !out.status.ok()) break;
+    notify_();
+  };
+  hooks.cancel = [&] { return cancel_.load() || abort_.is_set(); };
+  hooks.on_advance = env_.on_advance;
+  hooks.on_loop_end = [&] {
+    observer.FlushProgress();
+    if (env_.on_loop_end) env_.on_loop_end();
+  };
+  const exploration::RunReport rep = exploration::RunExploration(spec, *env_.loader, {&observer}, hooks);
+  using Stage = exploration::RunReport::Stage;
+  switch (rep.stage) {
+    case Stage::kLoad: return Aborted(ReasonCode::kBackendFault, "exploration failed: " + rep.status.message());
+    case Stage::kConfigure:
+      return Aborted(rep.status.code() == hal::Status::Code::kUnsupported ? ReasonCode::kUnsupported
+                                                                          : ReasonCode::kBackendFault,
+                     "backend configure: " + rep.status.ToString());
+    case Stage::kActivate: return Aborted(ReasonCode::kBackendFault, "backend activate: " + rep.status.ToString());
+    case Stage::kExplore: break;
   }
-  observer.FlushProgress();
-  if (env_.on_loop_end) env_.on_loop_end();
-  hw.SetAdvanceCallback({});
-  hw.Deactivate();
-
-  // after an exception the explorer never finished: its partial state
-  exploration::ExplorationResult partial;
-  if (!thrown.empty()) {
-    partial.reason = exploration::TerminationReason::kFault;
-    partial.message = "exploration failed: " + thrown;
-    partial.steps = observer.history.empty() ? 0 : observer.history.back().step;
-    partial.sim_time_s = observer.history.empty() ? 0.0 : observer.history.back().time_s;
-    partial.cloud = explorer.core().cloud();
-    partial.attractive_remaining = explorer.core().field().AttractivePoints();
-    partial.attractive_initial = explorer.core().field().attractive_initial();
-    for (const auto& e : observer.events) {
-      partial.reconfigurations_small += e.kind == exploration::ReconfigurationEvent::Kind::kSmallStart;
-      partial.reconfigurations_large += e.kind == exploration::ReconfigurationEvent::Kind::kLargeStart;
-    }
-  }
-  const exploration::ExplorationResult& er = thrown.empty() ? explorer.result() : partial;
+  const exploration::ExplorationResult& er = rep.result;
   GoalResult r;
   r.termination = er.reason;
   r.message = er.message;
@@ -186,10 +154,10 @@ GoalResult GoalWorker::Execute() {
     r.state = GoalState::kAborted;
     r.code = abort_.code();
     r.message = abort_.why();
-  } else if (!out.status.ok() || er.reason == exploration::TerminationReason::kFault) {
+  } else if (!rep.status.ok() || er.reason == exploration::TerminationReason::kFault) {
     r.state = GoalState::kAborted;
     r.code = ReasonCode::kBackendFault;
-    if (r.message.empty()) r.message = out.status.ToString();
+    if (r.message.empty()) r.message = rep.status.ToString();
   } else if (er.reason == exploration::TerminationReason::kCanceled) {
     r.state = GoalState::kCanceled;
     r.message = "canceled by the client";
@@ -208,15 +176,14 @@ GoalResult GoalWorker::Execute() {
   r.reconfigurations_large = er.reconfigurations_large;
   r.history = std::move(observer.history);
   r.events = std::move(observer.events);
-  r.loop_step_mean_us = timed ? sum_us / timed : 0.0;
-  r.loop_step_max_us = max_us;
-  if (env_.evaluate_quality && hw.ground_truth() && !er.cloud.empty()) {
-    const exploration::CloudQuality q = exploration::EvaluateCloud(er.cloud, *hw.ground_truth());
+  r.loop_step_mean_us = rep.step_mean_us;
+  r.loop_step_max_us = rep.step_max_us;
+  if (rep.quality) {
     r.has_quality = true;
-    r.coverage_5mm = q.coverage;
-    r.mean_error_mm = 1e3 * q.mean_distance;
-    r.max_error_mm = 1e3 * q.max_distance;
-    r.chamfer_mm = 1e3 * q.chamfer;
+    r.coverage_5mm = rep.quality->coverage;
+    r.mean_error_mm = 1e3 * rep.quality->mean_distance;
+    r.max_error_mm = 1e3 * rep.quality->max_distance;
+    r.chamfer_mm = 1e3 * rep.quality->chamfer;
   }
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
