@@ -14,6 +14,7 @@ add_library(tactex_dds SHARED
   src/goal_process.cpp
   src/worker_pipe.cpp
   src/goal_store.cpp
+  src/goal_dispatcher.cpp
   src/ownership.cpp
   src/exploration_service.cpp
   src/exploration_service_publish.cpp

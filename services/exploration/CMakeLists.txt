@@ -9,6 +9,7 @@ add_library(tactex_exploration SHARED
   src/normal_estimator.cpp
   src/velocity_decomposition.cpp
   src/coupling.cpp
+  src/palm_orientation.cpp
   src/deadlock_detector.cpp
   src/control_core.cpp
   src/naive_strategy.cpp

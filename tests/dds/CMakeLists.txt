@@ -8,7 +8,7 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
     LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 600)
   target_include_directories(tactex_dds_robustness_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
   tactex_add_test(tactex_dds_unit_test
-    SOURCES conversion_test.cpp
+    SOURCES conversion_test.cpp dispatcher_test.cpp
     LIBS tactex::dds tactex::idl)
   target_include_directories(tactex_dds_unit_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
   # concurrency, crash containment, watchdog, soak: `ctest -L reliability`

@@ -6,6 +6,7 @@ namespace tactex::dds {
 
 ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
     loader_(config_.plugin_paths),
+    goals_(detail::DispatchLimits::From(config_)),
     result_reserve_(static_cast<std::size_t>(std::max(0, config_.result_warm_reserve_mb)) << 20) {
   config_.Validate();
   if (config_.urdf_path.empty()) config_.urdf_path = DefaultUrdfFile();
@@ -116,15 +117,9 @@ void ExplorationService::Impl::Stop() {
   stop_dispatch_ = true;
   NotifyDispatcher();
   if (dispatcher_.joinable()) dispatcher_.join();
-  std::vector<RecordPtr> workers;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& rec : queue_) EndWithoutRun(rec, GoalState::kAborted, ReasonCode::kShutdown, "service shut down before the goal started");
-    queue_.clear();
-    for (auto& [id, rec] : records_)
-      if (rec->worker && !rec->worker_joined) workers.push_back(rec);
-  }
-  for (auto& rec : workers) {
+  for (auto& rec : goals_.TakeQueue())
+    EndWithoutRun(rec, GoalState::kAborted, ReasonCode::kShutdown, "service shut down before the goal started");
+  for (auto& rec : goals_.Joinable(true)) {
     rec->worker->Abort(ReasonCode::kShutdown, "service shut down while the goal was running");
     rec->thread.join();
     rec->worker_joined = true;
@@ -151,7 +146,7 @@ void ExplorationService::Impl::Stop() {
 
 void ExplorationService::Impl::NotifyDispatcher() {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(dispatch_mutex_);
     dispatch_pending_ = true;
   }
   dispatch_cv_.notify_one();
@@ -182,7 +177,7 @@ void ExplorationService::Impl::DispatchLoop() {
   auto last_beat = Clock::now();
   while (!stop_dispatch_) {
     {
-      std::unique_lock<std::mutex> lock(mutex_);
+      std::unique_lock<std::mutex> lock(dispatch_mutex_);
       dispatch_cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return dispatch_pending_; });
       dispatch_pending_ = false;
     }
@@ -257,39 +252,28 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
       return;
     }
   }
-  bool duplicate = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = records_.find(m.goal_id());
-    if (it != records_.end() && it->second->client_id == client) {  // a re-delivery: the original answer stands
+  switch (goals_.Lookup(m.goal_id(), client)) {
+    case detail::GoalDispatcher::Seen::kRedelivery: {  // the original answer stands
       std::lock_guard<std::mutex> slock(stats_mutex_);
       ++stats_.ignored_samples;
       return;
     }
-    duplicate = it != records_.end();
-  }
-  if (duplicate) {
-    reject(ReasonCode::kDuplicateGoalId, "goal_id: already used by another client");
-    return;
+    case detail::GoalDispatcher::Seen::kOtherClient:
+      reject(ReasonCode::kDuplicateGoalId, "goal_id: already used by another client");
+      return;
+    case detail::GoalDispatcher::Seen::kNew: break;
   }
   detail::ValidGoal goal;
   if (auto why = detail::ValidateGoal(m, limits_, &goal)) {
     auto rec = std::make_shared<GoalRecord>();
     rec->id = m.goal_id();
     rec->client_id = client;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      records_[rec->id] = rec;
-    }
     PublishStatus(rec, GoalState::kRejected, why->code, why->message);
+    goals_.AddEnded(rec, true, Clock::now());
     Log("goal " + ToString(m.goal_id()) + " from " + client_shown + " REJECTED (" + ReasonCodeName(why->code) +
         "): " + why->message);
-    {
-      std::lock_guard<std::mutex> lock(stats_mutex_);
-      ++stats_.goals_rejected;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    MarkEnded(rec);
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++stats_.goals_rejected;
     return;
   }
   auto rec = std::make_shared<GoalRecord>();
@@ -298,34 +282,15 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
   rec->client_participant = from;
   rec->scene_name = goal.spec.scene_name;
   std::copy(m.owner_digest().begin(), m.owner_digest().end(), rec->owner_digest.begin());
-  std::unique_lock<std::mutex> lock(mutex_);
-  const int queued_of_client = QueuedOf(rec->client_id);
-  const bool slot = running_goals_ < config_.max_concurrent_goals && NextStartable() == queue_.end() &&
-                    Startable(rec);
-  if (!slot && config_.max_queued_goals_per_client > 0 && queued_of_client >= config_.max_queued_goals_per_client) {
-    lock.unlock();
-    reject(ReasonCode::kQuota, "quota: client '" + rec->client_id + "' has " + std::to_string(queued_of_client) +
-                                   " goals queued, max_queued_goals_per_client is " +
-                                   std::to_string(config_.max_queued_goals_per_client) +
-                                   (config_.max_running_goals_per_client > 0
-                                        ? " (and " + std::to_string(RunningOf(rec->client_id)) + " running of " +
-                                              "max_running_goals_per_client " +
-                                              std::to_string(config_.max_running_goals_per_client) + ")"
-                                        : std::string()));
-    return;
-  }
-  // full: every slot and every queue place taken (a slot freed by a goal that
-  // just ended counts as room even before the dispatcher starts the next one)
-  if (!slot && running_goals_ + static_cast<int>(queue_.size()) >=
-                   config_.max_concurrent_goals + config_.max_queued_goals) {
-    lock.unlock();
-    reject(ReasonCode::kQueueFull, "queue full: " + std::to_string(config_.max_concurrent_goals) + " running, " +
-                                       std::to_string(queue_.size()) + " queued");
-    return;
-  }
+  const int budget = goal.params.termination.max_steps;
   rec->goal = std::move(goal);
   if (config_.goal_isolation == "process") rec->request = m;
-  records_[rec->id] = rec;
+  using Kind = detail::GoalDispatcher::Admission::Kind;
+  const detail::GoalDispatcher::Admission a = goals_.Admit(rec, Clock::now());
+  if (a.kind == Kind::kQuota || a.kind == Kind::kQueueFull) {
+    reject(a.kind == Kind::kQuota ? ReasonCode::kQuota : ReasonCode::kQueueFull, a.why);
+    return;
+  }
   {
     std::lock_guard<std::mutex> slock(stats_mutex_);
     ++stats_.goals_accepted;
@@ -334,27 +299,22 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     std::lock_guard<std::mutex> slock(store_mutex_);
     store_->Accepted(rec->id, rec->client_id);
   }
-  auto early = early_cancels_.find(rec->id);
-  if (early != early_cancels_.end() && early->second.client == rec->client_id &&
-      detail::TokenDigest(early->second.token) == rec->owner_digest) {
-    early_cancels_.erase(early);
+  if (a.kind == Kind::kCanceledEarly) {
     EndWithoutRun(rec, GoalState::kCanceled, ReasonCode::kNone, "canceled by the client before it arrived");
     Log("goal " + ToString(rec->id) + " from " + rec->client_id + " CANCELED on arrival (its cancel came first)");
     return;
   }
+  const bool start = a.kind == Kind::kStart;
   // ACCEPTED is written before the worker exists: nothing can overtake it
-  PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, slot ? "starting" : "queued",
-                slot ? -1 : static_cast<int>(queue_.size()));
+  PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, start ? "starting" : "queued", a.queue_position);
   Log("goal " + ToString(rec->id) + " from " + rec->client_id + " ACCEPTED" +
-      (rec->scene_name.empty() ? "" : " (scene " + rec->scene_name + ")") +
-      ", budget " + std::to_string(rec->goal->params.termination.max_steps) + " steps" + (slot ? "" : ", queued"));
-  if (slot) StartWorker(rec);
-  else queue_.push_back(rec);
-  lock.unlock();
+      (rec->scene_name.empty() ? "" : " (scene " + rec->scene_name + ")") + ", budget " + std::to_string(budget) +
+      " steps" + (start ? "" : ", queued"));
+  if (start) StartWorker(rec);
   Announce();
 }
 
-// under mutex_
+// dispatcher thread
 void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   auto write_progress = [this, id = rec->id, client = rec->client_id](const exploration::ProgressSample& p,
                                                                      std::uint64_t stamp) {
@@ -375,8 +335,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
                                                         rec->box, [this] { NotifyPublisher(); });
     rec->request.reset();
     rec->goal.reset();
-    ++running_goals_;
-    active_.push_back(rec);
+    goals_.Started(rec);
     rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
     return;
   }
@@ -392,52 +351,22 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
                                                       [this] { NotifyPublisher(); });
   rec->goal.reset();
-  ++running_goals_;
-  active_.push_back(rec);
+  goals_.Started(rec);
   rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
 }
 
 void ExplorationService::Impl::ReapAndStart() {
   bool changed = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& [id, rec] : records_) {
-      if (rec->worker && !rec->worker_joined && rec->result_published) {
-        rec->thread.join();
-        rec->worker_joined = true;
-        changed = true;
-      }
-    }
-    while (running_goals_ < config_.max_concurrent_goals) {
-      auto next = NextStartable();
-      if (next == queue_.end()) break;
-      RecordPtr rec = *next;
-      queue_.erase(next);
-      StartWorker(rec);
-      changed = true;
-    }
+  for (auto& rec : goals_.Joinable(false)) {
+    rec->thread.join();
+    rec->worker_joined = true;
+    changed = true;
+  }
+  while (RecordPtr rec = goals_.NextToStart()) {
+    StartWorker(rec);
+    changed = true;
   }
   if (changed) Announce();
-}
-
-int ExplorationService::Impl::RunningOf(const std::string& client) const {
-  int n = 0;
-  for (const auto& rec : active_) n += rec->client_id == client && !rec->result_published;
-  return n;
-}
-
-int ExplorationService::Impl::QueuedOf(const std::string& client) const {
-  int n = 0;
-  for (const auto& rec : queue_) n += rec->client_id == client;
-  return n;
-}
-
-bool ExplorationService::Impl::Startable(const RecordPtr& rec) const {
-  return config_.max_running_goals_per_client <= 0 || RunningOf(rec->client_id) < config_.max_running_goals_per_client;
-}
-
-std::deque<RecordPtr>::iterator ExplorationService::Impl::NextStartable() {
-  return std::find_if(queue_.begin(), queue_.end(), [this](const RecordPtr& r) { return Startable(r); });
 }
 
 // ended records leave memory after the retention time (or when too many); the
@@ -453,16 +382,7 @@ void ExplorationService::Impl::SweepRetention() {
       Log(std::string("goal state store: ") + e.what());
     }
   }
-  const auto keep = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.result_retention_s));
-  std::lock_guard<std::mutex> lock(mutex_);
-  while (!ended_.empty() &&
-         (ended_.front()->ended_at + keep < now || static_cast<int>(ended_.size()) > config_.max_retained_goals)) {
-    RecordPtr rec = ended_.front();
-    if (rec->worker && !rec->worker_joined) break;
-    ended_.pop_front();
-    auto it = records_.find(rec->id);
-    if (it != records_.end() && it->second == rec) records_.erase(it);
-  }
+  goals_.Sweep(now);
 }
 
 void ExplorationService::Impl::Announce() {
@@ -474,11 +394,9 @@ void ExplorationService::Impl::Announce() {
   d.pid = static_cast<int>(getpid());
   d.max_concurrent_goals = config_.max_concurrent_goals;
   d.max_queued_goals = config_.max_queued_goals;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    d.running = running_goals_;
-    d.queued = static_cast<int>(queue_.size());
-  }
+  const detail::GoalDispatcher::Load load = goals_.load();
+  d.running = load.running;
+  d.queued = load.queued;
   msg::ServiceInfo info = detail::ToIdl(d);
   service_w_->write(&info);
 }

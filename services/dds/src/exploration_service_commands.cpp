@@ -21,9 +21,6 @@ void ExplorationService::Impl::TakeCommands() {
     }
     HandleCommand(m, detail::WriterParticipant(info));
   }
-  const auto now = Clock::now();
-  for (auto it = early_cancels_.begin(); it != early_cancels_.end();)
-    it = now - it->second.at > std::chrono::seconds(30) ? early_cancels_.erase(it) : std::next(it);
 }
 
 void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const detail::ParticipantId& writer) {
@@ -32,28 +29,18 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
   detail::Secret secret{};
   std::copy(m.secret().begin(), m.secret().end(), secret.begin());
   if (kind == CommandKind::kCancelAll) {  // the caller's own goals: those whose tokens its secret makes
-    std::vector<RecordPtr> targets;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      for (auto& [id, rec] : records_)
-        if (rec->client_id == from && !rec->ended &&
-            detail::TokenDigest(detail::CancelToken(secret, id)) == rec->owner_digest)
-          targets.push_back(rec);
-    }
-    for (auto& rec : targets) CancelRecord(rec, false);
+    const auto own = [&](const GoalRecord& r) {
+      return r.client_id == from && detail::TokenDigest(detail::CancelToken(secret, r.id)) == r.owner_digest;
+    };
+    for (auto& rec : goals_.Unended(own)) CancelRecord(rec, false);
     return;
   }
   const GoalId& id = m.goal_id();
-  RecordPtr rec;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = records_.find(id);
-    if (it != records_.end()) rec = it->second;
-  }
+  const RecordPtr rec = goals_.Find(id);
   std::optional<detail::GoalStore::Row> row;
   if (!rec || (rec->ended && kind == CommandKind::kFetch)) row = FindStored(id);
   if (!rec && !row) {
-    if (kind == CommandKind::kCancel) early_cancels_[id] = {from, secret, Clock::now()};
+    if (kind == CommandKind::kCancel) goals_.RememberEarlyCancel(id, from, secret, Clock::now());
     if (m.instance().to_string() != instance_) return;  // broadcast: answered by the instance that knows it
     GoalStatusInfo st;
     st.id = id;
@@ -79,18 +66,20 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
     }
     CancelRecord(rec, false);
   }
+  // with security, a result goes to its owner's certificate only, whether the
+  // goal has ended or not (states stay open to status queries)
+  const std::string owner = rec ? rec->client_id : row->status.client_id;
+  if (kind == CommandKind::kFetch && part_->secure() && part_->CommonNameOf(writer) != owner) {
+    GoalStatusInfo st;
+    st.id = id;
+    st.owner = owner;
+    st.state = GoalState::kRejected;
+    st.code = ReasonCode::kNotOwner;
+    st.message = "fetch: with DDS Security on, only the client that sent goal " + ToString(id) + " can fetch it";
+    PublishReply(st, from, m.request_id());
+    return;
+  }
   if (kind == CommandKind::kFetch && row) {
-    // with security, a result goes to its owner's certificate only (states stay open to status queries)
-    if (part_->secure() && part_->CommonNameOf(writer) != row->status.client_id) {
-      GoalStatusInfo st;
-      st.id = id;
-      st.owner = row->status.client_id;
-      st.state = GoalState::kRejected;
-      st.code = ReasonCode::kNotOwner;
-      st.message = "fetch: with DDS Security on, only the client that sent goal " + ToString(id) + " can fetch it";
-      PublishReply(st, from, m.request_id());
-      return;
-    }
     ServeStored(*row, from, true, m.request_id());
     return;
   }
@@ -113,30 +102,22 @@ void ExplorationService::Impl::CancelGoalsOfLostClients() {
     lost.swap(lost_participants_);
   }
   if (lost.empty() || config_.client_lost_policy == "keep") return;
-  std::vector<RecordPtr> targets;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& [id, rec] : records_)
-      if (!rec->ended && std::find(lost.begin(), lost.end(), rec->client_participant) != lost.end())
-        targets.push_back(rec);
-  }
-  for (auto& rec : targets) {
+  const auto of_lost = [&](const GoalRecord& r) {
+    return std::find(lost.begin(), lost.end(), r.client_participant) != lost.end();
+  };
+  for (auto& rec : goals_.Unended(of_lost)) {
     Log("goal " + ToString(rec->id) + ": client " + rec->client_id + " left the domain; canceling (client_lost_policy)");
     CancelRecord(rec, false);
   }
 }
 
 void ExplorationService::Impl::CancelRecord(const RecordPtr& rec, bool) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  auto q = std::find(queue_.begin(), queue_.end(), rec);
-  if (q != queue_.end()) {
-    queue_.erase(q);
+  if (goals_.Unqueue(rec)) {
     EndWithoutRun(rec, GoalState::kCanceled, ReasonCode::kNone, "canceled by the client before it started");
     Log("goal " + ToString(rec->id) + " CANCELED while queued");
     return;
   }
   if (!rec->worker || rec->ended) return;
-  lock.unlock();
   PublishStatus(rec, GoalState::kCanceling, ReasonCode::kNone, "cancel requested");
   rec->worker->Cancel();
   Log("goal " + ToString(rec->id) + " CANCELING");

@@ -1,9 +1,10 @@
 #pragma once
-// Private: the goal server's state and threads (ExplorationService::Impl):
-// dispatcher thread (takes and validates requests, queues, starts goal
-// runners, retention; exploration_service.cpp; commands, cancels and lost
-// clients: exploration_service_commands.cpp), publisher thread
-// (drains the goal outboxes into the writers, ends goals, the state store;
+// Private: the goal server's endpoints and threads (ExplorationService::Impl)
+// around its book of goals (GoalDispatcher: admission, queue, cancel reach,
+// retention, plain C++): dispatcher thread (takes and validates requests,
+// starts goal runners; exploration_service.cpp; commands, cancels and lost
+// clients: exploration_service_commands.cpp), publisher thread (drains the
+// goal outboxes into the writers, ends goals, the state store;
 // exploration_service_publish.cpp), one runner thread per running goal.
 #include "tactex/dds/exploration_service.hpp"
 
@@ -18,6 +19,7 @@
 #include <thread>
 
 #include "dds_participant.hpp"
+#include "goal_dispatcher.hpp"
 #include "goal_process.hpp"
 #include "goal_store.hpp"
 #include "ownership.hpp"
@@ -31,7 +33,7 @@
 namespace tactex::dds {
 
 using detail::GoalRecord;
-using RecordPtr = std::shared_ptr<GoalRecord>;
+using detail::RecordPtr;
 using Clock = std::chrono::steady_clock;
 namespace fdds = eprosima::fastdds::dds;
 
@@ -77,7 +79,6 @@ class ExplorationService::Impl {
   void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
   /// the result sample's CDR when a state store keeps it, else empty
   std::string WriteResult(const RecordPtr& rec, const GoalResult& r);
-  void MarkEnded(const RecordPtr& rec);
   void NotifyPublisher();
   void WaitForPublishWork();
   void NotifyDispatcher();
@@ -92,14 +93,10 @@ class ExplorationService::Impl {
   fdds::DataReader *goal_r_ = nullptr, *command_r_ = nullptr;
   std::unique_ptr<detail::NotifyListener> listener_;
 
-  std::mutex mutex_;  // records_, queue_, ended_, counters
+  detail::GoalDispatcher goals_;
+  std::mutex dispatch_mutex_;  // dispatch_pending_
   std::condition_variable dispatch_cv_;
   bool dispatch_pending_ = false;
-  std::map<GoalId, RecordPtr> records_;
-  std::deque<RecordPtr> queue_;
-  std::deque<RecordPtr> ended_;
-  std::vector<RecordPtr> active_;  // started, result not yet published
-  int running_goals_ = 0;
   std::atomic<bool> stop_dispatch_{false};
   std::thread dispatcher_;
   std::mutex lost_mutex_;  // participants that left, for the dispatcher
@@ -140,20 +137,6 @@ class ExplorationService::Impl {
   std::optional<detail::GoalStore::Row> FindStored(const GoalId& id);
   Clock::time_point last_prune_{};  // dispatcher thread
   std::string instance_;  // random per incarnation: what goals address
-  // cancels of goal ids not (yet) known, by the sender: a goal arriving
-  // after its own cancel (two topics, no order between them) ends CANCELED
-  struct EarlyCancel {
-    std::string client;
-    std::array<std::uint8_t, 16> token{};
-    Clock::time_point at;
-  };
-  std::map<GoalId, EarlyCancel> early_cancels_;  // dispatcher thread only
-  // under mutex_: a client's goals running (started, not ended) and queued
-  int RunningOf(const std::string& client) const;
-  int QueuedOf(const std::string& client) const;
-  bool Startable(const RecordPtr& rec) const;  // its client is under its running quota
-  /// the queued goal to start next (the first whose client is under quota), or end()
-  std::deque<RecordPtr>::iterator NextStartable();
   std::string worker_executable_;  // process isolation: the program and
   std::string worker_config_yaml_;  // the config each worker validates with
 };

@@ -51,11 +51,10 @@ void ExplorationService::Impl::PublishReject(const GoalId& id, const std::string
   rec->id = id;
   rec->client_id = client;
   PublishStatus(rec, GoalState::kRejected, code, text);
-  std::lock_guard<std::mutex> lock(mutex_);
-  MarkEnded(rec);
+  goals_.AddEnded(rec, false, Clock::now());
 }
 
-// under mutex_: a goal that never ran (canceled while queued, shutdown)
+// a goal that never ran (canceled while queued or before it came, shutdown)
 void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& text) {
   GoalResult r;
   r.id = rec->id;
@@ -67,9 +66,10 @@ void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, 
   r.termination = exploration::TerminationReason::kCanceled;
   const std::string cdr = WriteResult(rec, r);
   StoreEnded(rec, r, cdr);
-  PublishStatus(rec, s, code, text);
+  // ended before its end state goes out: whoever saw the end and asks finds it ended
   rec->result_published = true;
-  MarkEnded(rec);
+  goals_.MarkEnded(rec, Clock::now());
+  PublishStatus(rec, s, code, text);
   std::lock_guard<std::mutex> lock(stats_mutex_);
   if (s == GoalState::kCanceled) ++stats_.goals_canceled;
   else ++stats_.goals_aborted;
@@ -136,17 +136,12 @@ void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, co
   rec->status.state = GoalState::kAccepted;
   PublishStatus(rec, row.status.state, row.status.code, row.status.message);
   rec->result_published = true;
-  std::lock_guard<std::mutex> lock(mutex_);
-  records_[rec->id] = rec;
-  MarkEnded(rec);
+  goals_.AddEnded(rec, true, Clock::now());
 }
 
 // a goal id the store knows: it ran (or was alive) before; never run it again
 bool ExplorationService::Impl::AnswerFromStore(const msg::GoalRequest& m) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (records_.count(m.goal_id())) return false;  // this incarnation's own: the usual rules
-  }
+  if (goals_.Find(m.goal_id())) return false;  // this incarnation's own: the usual rules
   std::optional<detail::GoalStore::Row> row = FindStored(m.goal_id());
   if (!row) return false;
   const std::string client = m.client_id().to_string();
@@ -187,39 +182,20 @@ void ExplorationService::Impl::Checkpoint(const RecordPtr& rec, bool force) {
   rec->checkpointed_contacts = rec->contacts.size();
 }
 
-// under mutex_
-void ExplorationService::Impl::MarkEnded(const RecordPtr& rec) {
-  rec->ended = true;
-  rec->ended_at = Clock::now();
-  ended_.push_back(rec);
-}
-
 void ExplorationService::Impl::PublishLoop() {
   result_reserve_.Refill();
   while (true) {
     WaitForPublishWork();
     const bool stop = stop_publish_.load();
-    std::vector<RecordPtr> active;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      active = active_;
-    }
     bool any_finished = false;
-    for (auto& rec : active) any_finished |= Drain(rec);
-    if (any_finished) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      active_.erase(std::remove_if(active_.begin(), active_.end(), [](const RecordPtr& r) { return r->result_published; }),
-                    active_.end());
-    }
+    for (auto& rec : goals_.Active()) any_finished |= Drain(rec);
+    const bool none_left = goals_.DropPublished();
     if (any_finished) {
       NotifyDispatcher();
       // after the results and end states went out: ready for the next result
       result_reserve_.Refill(last_result_bytes_.load());
     }
-    if (stop) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (active_.empty()) break;
-    }
+    if (stop && none_left) break;
   }
 }
 
@@ -272,14 +248,17 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
   {
     // the slot is free before the end state goes out: a client that saw its
     // goal end and sends the next one finds room (the thread is joined later)
-    std::lock_guard<std::mutex> lock(mutex_);
-    --running_goals_;
+    goals_.FreeSlot();
   }
   NotifyDispatcher();
   result.cloud_chunks = rec->cloud_seq;
   // the result goes out before the end state, so a client seeing the end finds it
   const std::string cdr = WriteResult(rec, result);
   StoreEnded(rec, result, cdr);
+  // ended before its end state goes out: a fetch or cancel from a client that
+  // saw the end finds the stored answer, never the running goal
+  rec->result_published = true;
+  goals_.MarkEnded(rec, Clock::now());
   PublishStatus(rec, result.state, result.code, result.message);
   Log("goal " + ToString(rec->id) + " " + GoalStateName(result.state) + ": " + result.message + ", " +
       std::to_string(result.steps) + " steps, " + std::to_string(result.contacts) + " contacts, " +
@@ -290,9 +269,6 @@ bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
     else if (result.state == GoalState::kCanceled) ++stats_.goals_canceled;
     else ++stats_.goals_aborted;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  rec->result_published = true;
-  MarkEnded(rec);
   return true;
 }
 

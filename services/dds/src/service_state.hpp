@@ -1,6 +1,7 @@
 #pragma once
 // Private: per-goal bookkeeping of the service.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -30,13 +31,13 @@ struct GoalRecord {
   // publisher-thread state
   bool executing_published = false;
   std::uint32_t cloud_seq = 0, cloud_index = 0, event_seq = 0;
-  bool result_published = false;
+  std::atomic<bool> result_published{false};  ///< set by the publisher, read by the dispatcher
   std::vector<exploration::ContactPoint> contacts;  ///< so far, for the store's checkpoint (durable stores)
   std::vector<exploration::ReconfigurationEvent> events;
   Clock::time_point checkpointed_at{};
   std::size_t checkpointed_contacts = 0;
-  // end bookkeeping (service mutex)
-  bool ended = false;
+  // end bookkeeping (GoalDispatcher)
+  std::atomic<bool> ended{false};
   Clock::time_point ended_at;
 };
 

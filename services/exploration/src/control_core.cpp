@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "tactex/exploration/palm_orientation.hpp"
 #include "tactex/exploration/velocity_decomposition.hpp"
 
 namespace tactex::exploration {
@@ -161,14 +162,7 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
     out->v_tcp_W = VelocityFromGradient(Gradient(in.p_tcp_W, g), vp.k_v, vp.v_max_tcp);
   }
   // IV.F: palm normal toward the centre of mass of P_a within d_m of the TCP
-  out->has_palm_target = false;
-  if (!params_.palm.enabled || field_.attractive().size() == 0) return;
-  Eigen::Vector3d com;
-  if (!field_.AttractiveMeanWithin(in.p_tcp_W, params_.palm.d_m, &com)) com = field_.AttractiveMean();
-  const Eigen::Vector3d n = com - in.p_tcp_W;
-  if (n.norm() < 1e-6) return;
-  out->has_palm_target = true;
-  out->palm_target_W = n.normalized();
+  out->has_palm_target = PalmTarget(field_, in.p_tcp_W, params_.palm, &out->palm_target_W);
 }
 
 }  // namespace tactex::exploration
