@@ -1,5 +1,6 @@
 add_library(tactex_hal SHARED
   src/status.cpp
+  src/param_meta.cpp
   src/object_spec.cpp
   src/analytic_ground_truth.cpp
   src/urdf_parser.cpp
