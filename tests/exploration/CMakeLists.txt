@@ -1,5 +1,5 @@
 tactex_add_test(tactex_exploration_unit_tests
-  SOURCES field_test.cpp math_test.cpp cloud_eval_test.cpp
+  SOURCES field_test.cpp math_test.cpp cloud_eval_test.cpp params_test.cpp
   LIBS tactex::exploration)
 
 tactex_add_test(tactex_exploration_integration_tests

@@ -1,210 +1,281 @@
 #pragma once
-
+// Every exploration parameter, described once in its struct's Visit: name,
+// unit, allowed range and one-line meaning (tactex/hal/param_meta.hpp). The
+// dotted overrides, Validate, the JSON in report.json and `tactex params` are
+// visitors over these lists. Why a default is what it is: docs/RESULTS.md,
+// "Defaults".
 #include <array>
 #include <string>
 
+#include "tactex/hal/param_meta.hpp"
+
 namespace tactex::exploration {
+
+using hal::Above;
+using hal::AnyFinite;
+using hal::AtLeast;
+using hal::AtMost;
+using hal::Choice;
+using hal::Closed;
+using hal::ClosedOpen;
+using hal::Flag;
+using hal::Odd;
+using hal::Open;
+using hal::OpenClosed;
+using hal::VisitArray;
+using hal::VisitGroup;
 
 /// Attractive grid, repulsive sources and the dynamic field (paper IV.A, IV.B).
 struct FieldParams {
-  /// Nominal spacing of the attractive grid P_a [m], > 0. Each box axis of
-  /// extent e gets round(e / grid_spacing) + 1 sources spanning it (|P_a| 216
-  /// for the r = 5 cm sphere; the paper's counts need about 0.036; how the
-  /// default was chosen: docs/RESULTS.md, "Defaults").
   double grid_spacing = 0.02;
-  /// Contacts count as "inside the exploration space" up to this far outside
-  /// the estimated box [m].
   double exploration_margin = 0.02;
-  double C_a = 1.0;   ///< total attractive strength C_a [potential * m]
-  double k_P = 0.5;   ///< C_r = k_P C_a, 0 < k_P < 1
-  /// Softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2) [m]; keeps the
-  /// field bounded at a source (a contact lies on the fingertip itself).
+  double C_a = 1.0;
+  double k_P = 0.5;
   double softening = 0.006;
-  /// An attractive source is deleted when a fingertip comes this close [m],
-  /// > 0 (the paper: "somewhat larger than the fingertip"; the URDF's tip
-  /// spheres are 1.4-1.56 cm across; docs/RESULTS.md, "Defaults").
   double d_min = 0.012;
-  /// Edge of the voxel cells that cluster P_r (centroid + count per cell) [m].
   double cluster_cell = 0.008;
-  /// Grid refinement (not in the paper; 0 = off, the paper's field) [steps],
-  /// >= 0: once no attractive source has been consumed for this many steps,
-  /// the centres of the grid's cells whose nearest contact lies in
-  /// [refine_near_min, refine_near_max] and that no fingertip is within d_min
-  /// of become attractive sources. Late in a run the grid's reachable sources
-  /// are consumed while the surface between them is not covered
-  /// (docs/RESULTS.md, "Defaults").
+  // Grid refinement (not in the paper): late in a run the grid's reachable
+  // sources are consumed while the surface between them is not covered; once
+  // no source has been consumed for refine_after_stall_steps, the centres of
+  // the grid's (sub-)cells whose nearest contact lies in [refine_near_min,
+  // refine_near_max] and that no fingertip is within d_min of become sources.
   int refine_after_stall_steps = 100;
-  /// Refinement rounds, >= 1: each further stall adds the cell centres that
-  /// qualify by then (the felt surface has grown) and were not added before.
   int refine_rounds = 2;
-  double refine_near_min = 0.005;  ///< [m]
-  /// Farthest a candidate's nearest contact may be [m], in (refine_near_min, 0.1].
+  double refine_near_min = 0.005;
   double refine_near_max = 0.025;
-  /// A refined source is consumed when a fingertip comes this close [m]
-  /// (d_min for the grid's own). Below d_min, a fingertip hovering over the
-  /// felt surface does not consume the refined sources next to it without
-  /// touching; <= 0: d_min.
   double refine_d_min = 0.0;
-  /// Layers of grid cells outside the estimated box whose centres are also
-  /// refinement candidates, [0, 3] (0: the box's cells only). The grid spans
-  /// the box, so on a cylinder every cell centre lies inside the object and
-  /// nothing refined would draw a finger over its caps; one layer adds
-  /// candidates half a spacing beyond each face.
   int refine_outer_cells = 1;
-  /// Each grid cell (and outer cell) offers the centres of subdivision^3
-  /// equal sub-cells as candidates, [1, 4] (1: the cells' own centres).
   int refine_cell_subdivision = 2;
+
+  template <class V>
+  void Visit(V& v) {
+    v("grid_spacing", grid_spacing, {"m", Closed(0.005, 0.5),
+        "nominal spacing of the attractive grid P_a; an axis of extent e gets round(e / spacing) + 1 sources"});
+    v("exploration_margin", exploration_margin, {"m", AtLeast(0),
+        "contacts count as inside the exploration space up to this far outside the estimated box"});
+    v("C_a", C_a, {"potential m", Above(0), "total attractive strength C_a"});
+    v("k_P", k_P, {"", Open(0, 1), "repulsive strength C_r = k_P C_a"});
+    v("softening", softening, {"m", Above(0),
+        "softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2); keeps the field bounded at a source"});
+    v("d_min", d_min, {"m", Above(0), "an attractive source is deleted when a fingertip comes this close"});
+    v("cluster_cell", cluster_cell, {"m", Closed(1e-4, 0.1),
+        "edge of the voxel cells that cluster P_r (centroid + count per cell)"});
+    v("refine_after_stall_steps", refine_after_stall_steps, {"steps", Closed(0, 1e6),
+        "grid refinement after this many steps without a consumed source; 0 = off (the paper's field)"});
+    v("refine_rounds", refine_rounds, {"", Closed(1, 100),
+        "refinement rounds: each further stall adds the cell centres that qualify by then"});
+    v("refine_near_min", refine_near_min, {"m", ClosedOpen(0, 0.1),
+        "nearest a refinement candidate's nearest contact may be; < refine_near_max"});
+    v("refine_near_max", refine_near_max, {"m", OpenClosed(0, 0.1),
+        "farthest a refinement candidate's nearest contact may be"});
+    v("refine_d_min", refine_d_min, {"m", AtMost(0.1),
+        "a refined source is consumed when a fingertip comes this close; <= 0: d_min"});
+    v("refine_outer_cells", refine_outer_cells, {"cells", Closed(0, 3),
+        "layers of grid cells outside the box whose centres are also candidates (0: the box's cells only)"});
+    v("refine_cell_subdivision", refine_cell_subdivision, {"", Closed(1, 4),
+        "each cell offers the centres of subdivision^3 sub-cells as candidates (1: its own centre)"});
+  }
   void Validate() const;  ///< throws std::invalid_argument naming the field
 };
 
 /// Velocity generation (paper IV.C).
 struct VelocityParams {
-  int window_n = 3;               ///< N of the N^3 potential window, odd >= 3
-  double window_spacing = 0.004;  ///< spacing of the window's grid points [m]
-  bool analytic_gradient = false; ///< exact gradient instead of the window (option)
-  double k_v = 0.004;             ///< eq. (2) gain [m/s per (potential/m)]
-  /// RCP and TCP speed limits [m/s], > 0: eq. (2)'s speed is clamped to
-  /// them (docs/RESULTS.md, "Defaults").
+  int window_n = 3;
+  double window_spacing = 0.004;
+  bool analytic_gradient = false;
+  double k_v = 0.004;
   double v_max_rcp = 0.10;
   double v_max_tcp = 0.04;
-  /// Contribution of each finger to the TCP (thumb, index, middle, ring, little).
-  std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};
-  double k_cs = 0.6;       ///< k_c[0]: weight of the in-plane parts V_cs
-  double k_cs_perp = 3.0;  ///< k_c[1]: weight of the orthogonal parts V_cs_perp, >= 0 (docs/RESULTS.md)
-  /// Virtual actuator force limit [N], <= 0 backend default. Stronger
-  /// actuators stretch the simulated finger chains (sim_backend/README.md).
+  std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};  ///< thumb, index, middle, ring, little
+  double k_cs = 0.6;
+  double k_cs_perp = 3.0;
   double rcp_max_force = 10.0;
-  double tcp_max_force = 0.0;  ///< [N], <= 0 backend default
+  double tcp_max_force = 0.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v("window_n", window_n, {"", Odd(Closed(3, 15)), "N of the N^3 potential window"});
+    v("window_spacing", window_spacing, {"m", Above(0), "spacing of the window's grid points"});
+    v("analytic_gradient", analytic_gradient, Flag("exact gradient instead of the window"));
+    v("k_v", k_v, {"m/s per potential/m", Above(0), "gain of eq. (2)"});
+    v("v_max_rcp", v_max_rcp, {"m/s", Above(0), "RCP speed limit: eq. (2)'s speed is clamped to it"});
+    v("v_max_tcp", v_max_tcp, {"m/s", Above(0), "TCP speed limit: eq. (2)'s speed is clamped to it"});
+    VisitArray(v, "finger_weights", finger_weights, {"", AtLeast(0),
+        "contribution of each finger (thumb .. little) to the TCP; their sum > 0"});
+    v("k_cs", k_cs, {"", AtLeast(0), "k_c[0]: weight of the in-plane parts V_cs"});
+    v("k_cs_perp", k_cs_perp, {"", AtLeast(0), "k_c[1]: weight of the orthogonal parts V_cs_perp"});
+    // stronger actuators stretch the simulated finger chains (sim_backend/README.md)
+    v("rcp_max_force", rcp_max_force, {"N", AnyFinite(), "virtual RCP actuator force limit; <= 0: backend default"});
+    v("tcp_max_force", tcp_max_force, {"N", AnyFinite(), "virtual TCP actuator force limit; <= 0: backend default"});
+  }
   void Validate() const;
 };
 
 /// Contact state and normal estimation (paper IV.D).
 struct ContactParams {
-  double normal_radius = 0.025;  ///< s: sources within s of the contact [m]
-  int max_hull_points = 16;      ///< cap on the nearest cluster centroids used
-  /// A finger's last normal is reused while its contact stays this close to
-  /// where it was estimated [m] (the normal varies slowly; saves a qhull call).
+  double normal_radius = 0.025;
+  int max_hull_points = 16;
   double normal_reuse_distance = 0.003;
-  int normal_max_age = 10;       ///< ... and for at most this many steps
-  /// Contact state: besides the tangent projection the RCP is pressed toward
-  /// the surface (along -n_est) at this speed, so a finger sliding over a
-  /// curved surface keeps its contact [m/s]; 0 = pure projection.
+  int normal_max_age = 10;
   double press_speed = 0.006;
-  /// Contact state: the tangent projection keeps the primary velocity's
-  /// length (true) or is the plain projection (false, the paper's literal
-  /// reading). The projection alone leaves a finger whose primary velocity
-  /// points mostly into the surface (late in a run, when the remaining
-  /// attractive sources lie inside the object) crawling at a fraction of it
-  /// (docs/RESULTS.md).
+  // The projection alone leaves a finger whose primary velocity points mostly
+  // into the surface (late in a run, when the remaining attractive sources lie
+  // inside the object) crawling at a fraction of it (docs/RESULTS.md).
   bool keep_speed = true;
+
+  template <class V>
+  void Visit(V& v) {
+    v("normal_radius", normal_radius, {"m", Above(0), "s: the sources within s of a contact estimate its normal"});
+    v("max_hull_points", max_hull_points, {"", Closed(5, 256), "cap on the nearest cluster centroids used"});
+    v("normal_reuse_distance", normal_reuse_distance, {"m", AtLeast(0),
+        "a finger's last normal is reused while its contact stays this close to where it was estimated"});
+    v("normal_max_age", normal_max_age, {"steps", AtLeast(0), "... and for at most this many steps"});
+    v("press_speed", press_speed, {"m/s", AtLeast(0),
+        "contact state: the RCP is also pressed toward the surface (-n_est) at this speed; 0 = pure projection"});
+    v("keep_speed", keep_speed, Flag(
+        "contact state: the tangent projection keeps the primary velocity's length (0: plain projection, the paper)"));
+  }
   void Validate() const;
 };
 
-/// Deadlock detection and reconfiguration (paper IV.E). Speeds [m/s].
+/// Deadlock detection and reconfiguration (paper IV.E).
 struct DeadlockParams {
-  double filter_tau = 0.5;       ///< low-pass time constant [s]
-  /// The speeds fed to the filters are the mean velocity vectors over this
-  /// many control periods (net displacement / time), so a fingertip jittering
-  /// in contact reads as still; 1 = the instantaneous speed of the last
-  /// period, >= 1 (docs/RESULTS.md).
+  double filter_tau = 0.5;
   int speed_window_steps = 12;
   // thresholds on the windowed, filtered speeds (docs/RESULTS.md: their traces)
-  double nu_tcp_min = 0.006;     ///< deadlock when nu_tcp below ...
-  double nu_rcp_min = 0.012;     ///< ... and nu_rcp below
-  double nu_rcp2_min = 0.004;    ///< large reconfiguration when nu_rcp below
-  double nu_tcp_max = 0.012;     ///< small reconfiguration ends above
-  int warmup_steps = 40;         ///< no detection during the first steps
-  /// no detection this long after a reconfiguration [steps], >= 0
+  double nu_tcp_min = 0.006;
+  double nu_rcp_min = 0.012;
+  double nu_rcp2_min = 0.004;
+  double nu_tcp_max = 0.012;
+  int warmup_steps = 40;
   int refractory_steps = 120;
-  int max_small_steps = 75;      ///< a small reconfiguration ends after this anyway
-  /// ... and lasts at least this long, whatever nu_tcp (0: the paper's end at nu_tcp_max)
+  int max_small_steps = 75;
   int min_small_steps = 0;
-  int large_steps = 50;          ///< duration of the move back to the start [steps]
-  /// Large reconfiguration on a backend with virtual actuators: the finger
-  /// joints are driven back to their start angles by force-limited joint
-  /// velocity motors (coupling.omega_max, coupling.F0) while only the TCP
-  /// and palm actuators move the hand (true), or every RCP actuator pulls its
-  /// RCP straight back to where the start configuration puts it (false). A
-  /// finger lying on the object with its unsensed links cannot be pulled
-  /// straight out through it: the hand stays wedged, and every further
-  /// reconfiguration ends where it began.
+  int large_steps = 50;
+  // A finger lying on the object with its unsensed links cannot be pulled
+  // straight out through it: the hand stays wedged, and every further
+  // reconfiguration ends where it began.
   bool large_open_fingers = true;
-  /// Small reconfiguration: the TCP's extra attractive source lies in the
-  /// direction of the remaining P_a's mean as seen from the estimated object
-  /// centre, at the TCP's present distance from that centre (true), or at the
-  /// mean itself (false, the paper's literal reading). Late in a run the
-  /// remaining sources are the ones inside the object, and the literal goal
-  /// pulls the palm onto the object, where it stays.
+  // Late in a run the remaining sources are the ones inside the object, and
+  // the literal goal pulls the palm onto the object, where it stays.
   bool tcp_goal_around_object = true;
-  /// Small reconfiguration: the remaining attractive sources enter that mean
-  /// weighted by their distance to the nearest contact cluster (capped at
-  /// contact.normal_radius), so the least explored region pulls the TCP most
-  /// (true), or all alike (false, the paper). On a long object whose
-  /// remaining sources lie inside it, end to end, their plain mean is its
-  /// centre and the TCP stays where it is.
+  // On a long object whose remaining sources lie inside it, end to end, their
+  // plain mean is its centre and the TCP stays where it is.
   bool tcp_goal_novelty_weighted = false;
-  /// Escalation of a deadlock without progress (not in the paper; 0 = off,
-  /// the paper's detector), [0, 100000]: a deadlock that comes after at least
-  /// this many steps in which no attractive source was consumed, and with
-  /// fewer than stall_min_clusters new P_r clusters over the last this many
-  /// steps, starts a large reconfiguration instead of a small one (the count
-  /// starts again at each large one; StallCounter). A hand clamped onto the object by its unsensed
-  /// finger links (no pad in contact, the fingertips 1-2 cm off the surface)
-  /// reads nu_rcp just above nu_rcp2_min: the small reconfigurations free it
-  /// for a few steps only and it settles back into the same grasp
-  /// (docs/RESULTS.md).
+  // A hand clamped onto the object by its unsensed finger links reads nu_rcp
+  // just above nu_rcp2_min: the small reconfigurations free it for a few
+  // steps only and it settles back into the same grasp (docs/RESULTS.md).
   int stall_steps = 150;
-  int stall_min_clusters = 3;  ///< progress: this many new P_r clusters in stall_steps, [1, 100000]
+  int stall_min_clusters = 3;
+
+  template <class V>
+  void Visit(V& v) {
+    v("filter_tau", filter_tau, {"s", Above(0), "low-pass time constant of the speed filters"});
+    v("speed_window_steps", speed_window_steps, {"steps", Closed(1, 1000),
+        "the filtered speeds are mean velocities over this many periods (1: the last period's)"});
+    v("nu_tcp_min", nu_tcp_min, {"m/s", Above(0), "deadlock when nu_tcp below this ..."});
+    v("nu_rcp_min", nu_rcp_min, {"m/s", Above(0), "... and nu_rcp below this"});
+    v("nu_rcp2_min", nu_rcp2_min, {"m/s", Above(0), "large reconfiguration when nu_rcp below this; < nu_rcp_min"});
+    v("nu_tcp_max", nu_tcp_max, {"m/s", Above(0), "a small reconfiguration ends above this; > nu_tcp_min"});
+    v("warmup_steps", warmup_steps, {"steps", AtLeast(0), "no detection during the first steps"});
+    v("refractory_steps", refractory_steps, {"steps", AtLeast(0), "no detection this long after a reconfiguration"});
+    v("max_small_steps", max_small_steps, {"steps", AtLeast(1), "a small reconfiguration ends after this anyway"});
+    v("min_small_steps", min_small_steps, {"steps", AtLeast(0),
+        "... and lasts at least this long, whatever nu_tcp (0: the paper); <= max_small_steps"});
+    v("large_steps", large_steps, {"steps", AtLeast(1), "duration of the move back to the start"});
+    v("large_open_fingers", large_open_fingers, Flag(
+        "large reconfiguration: joints driven back to their start angles by force-limited motors (0: RCPs pulled "
+        "straight back)"));
+    v("tcp_goal_around_object", tcp_goal_around_object, Flag(
+        "small reconfiguration: TCP goal toward the remaining P_a's mean at the TCP's distance from the object "
+        "centre (0: the mean, the paper)"));
+    v("tcp_goal_novelty_weighted", tcp_goal_novelty_weighted, Flag(
+        "small reconfiguration: the sources enter that mean weighted by their distance to the nearest contact "
+        "cluster (0: alike, the paper)"));
+    v("stall_steps", stall_steps, {"steps", Closed(0, 100000),
+        "a deadlock after this many steps without a consumed source and with few new P_r clusters starts a large "
+        "reconfiguration; 0 = off"});
+    v("stall_min_clusters", stall_min_clusters, {"", Closed(1, 100000),
+        "progress: this many new P_r clusters within stall_steps"});
+  }
   void Validate() const;
 };
 
 /// Palm reorientation (paper IV.F).
 struct PalmParams {
   bool enabled = true;
-  double d_m = 0.10;        ///< attractive sources within d_m of the TCP [m]
-  double gain = 1.5;        ///< angular velocity per radian [1/s]
-  double max_torque = 0.0;  ///< [N m], <= 0 backend default
-  /// While a palm pad touches the object, the TCP velocity loses its part
-  /// along the palm normal (toward the object), so the palm slides instead of
-  /// pressing itself onto it. Off by default: the paper's palm only senses
-  /// (docs/RESULTS.md).
-  bool yield_in_contact = false;
+  double d_m = 0.10;
+  double gain = 1.5;
+  double max_torque = 0.0;
+  bool yield_in_contact = false;  ///< off by default: the paper's palm only senses (docs/RESULTS.md)
+
+  template <class V>
+  void Visit(V& v) {
+    v("enabled", enabled, Flag("palm reorientation on"));
+    v("d_m", d_m, {"m", Above(0), "the attractive sources within d_m of the TCP orient the palm"});
+    v("gain", gain, {"1/s", AtLeast(0), "angular velocity per radian"});
+    v("max_torque", max_torque, {"N m", AnyFinite(), "palm torque limit; <= 0: backend default"});
+    v("yield_in_contact", yield_in_contact, Flag(
+        "while a palm pad touches, the TCP velocity loses its part along the palm normal (the palm slides)"));
+  }
   void Validate() const;
 };
 
 /// Finger motion coupling (paper IV.G).
 struct CouplingParams {
   bool enabled = true;
-  double omega_max = 0.6;   ///< [rad/s]
-  double gamma_max = 0.8;   ///< error normalisation [rad]
-  double F0 = 0.6;          ///< force limit scale [N m]
-  double exponent = 1.0;    ///< F(x) = x^exponent, strictly increasing on [0,1]
-  /// k_j per finger (thumb, index, middle, ring, little), each in [0, 1].
-  std::array<double, 5> k{{0.3, 0.4, 0.4, 1.0, 1.0}};
+  double omega_max = 0.6;
+  double gamma_max = 0.8;
+  double F0 = 0.6;
+  double exponent = 1.0;
+  std::array<double, 5> k{{0.3, 0.4, 0.4, 1.0, 1.0}};  ///< thumb, index, middle, ring, little
+
+  template <class V>
+  void Visit(V& v) {
+    v("enabled", enabled, Flag("finger motion coupling on"));
+    v("omega_max", omega_max, {"rad/s", Above(0), "coupling joint speed limit"});
+    v("gamma_max", gamma_max, {"rad", Above(0), "error normalisation"});
+    v("F0", F0, {"N m", Above(0), "force limit scale"});
+    v("exponent", exponent, {"", OpenClosed(0, 10), "F(x) = x^exponent"});
+    VisitArray(v, "k", k, {"", Closed(0, 1), "k_j of each finger (thumb .. little)"});
+  }
   void Validate() const;
 };
 
 /// Initialisation (paper IV.A): trajectory control to a start configuration.
 struct InitParams {
-  /// TCP placed this far from the estimated box surface, on the side the hand
-  /// comes from [m].
   double standoff = 0.06;
-  int move_steps = 50;     ///< interpolated position commands [control periods]
-  int settle_steps = 10;   ///< then held at the target
+  int move_steps = 50;
+  int settle_steps = 10;
   int ik_iterations = 300;
+
+  template <class V>
+  void Visit(V& v) {
+    v("standoff", standoff, {"m", AtLeast(0),
+        "the TCP starts this far from the estimated box surface, on the side the hand comes from"});
+    v("move_steps", move_steps, {"steps", AtLeast(1), "interpolated position commands to the start"});
+    v("settle_steps", settle_steps, {"steps", AtLeast(0), "then held at the target"});
+    v("ik_iterations", ik_iterations, {"", AtLeast(1), "inverse kinematics iterations"});
+  }
   void Validate() const;
 };
 
 /// When a run ends (paper V: 2500 steps of T = 0.04 s).
 struct TerminationParams {
   int max_steps = 2500;
-  int contact_target = 0;        ///< raw contacts; 0 = off
-  /// Fraction of P_a consumed (exploration-space coverage, known without
-  /// ground truth); 0 = off.
+  int contact_target = 0;
   double coverage_target = 0.0;
-  /// End when P_a is empty. Off: the paper runs its 2500 steps; remaining
-  /// (even no) sources still leave the repulsive field and the palm contacts.
   bool stop_when_exhausted = false;
+
+  template <class V>
+  void Visit(V& v) {
+    v("max_steps", max_steps, {"steps", AtLeast(1), "step budget"});
+    v("contact_target", contact_target, {"", AtLeast(0), "end at this many raw contacts; 0 = off"});
+    v("coverage_target", coverage_target, {"", Closed(0, 1),
+        "end at this fraction of P_a consumed (known without ground truth); 0 = off"});
+    v("stop_when_exhausted", stop_when_exhausted, Flag(
+        "end when P_a is empty (0: the paper runs its steps; the repulsive field and the palm still act)"));
+  }
   void Validate() const;
 };
 
@@ -213,6 +284,7 @@ enum class Strategy {
   kPotentialField,  ///< the paper's dynamic potential field (default)
   kNaive,           ///< baseline: straight to random unvisited grid points of P_a
 };
+inline constexpr const char* kStrategyNames[] = {"field", "naive"};  ///< by Strategy value
 const char* StrategyName(Strategy s);  ///< "field" / "naive"
 /// Parses "field" / "naive"; false (out untouched) for anything else.
 bool ParseStrategy(const std::string& name, Strategy* out);
@@ -223,17 +295,23 @@ bool ParseStrategy(const std::string& name, Strategy* out);
 /// fingers' targets. Same initialisation, contact recording, deletion at d_min
 /// and termination as the field strategy.
 struct NaiveParams {
-  unsigned seed = 1;        ///< seed of the target choice
-  double gain = 2.0;        ///< v = gain * (target - p), limited by v_max_rcp / v_max_tcp [1/s]
-  /// A finger that has not reached its target after this many steps picks
-  /// another (an unreachable target, e.g. inside the object, would hold it forever).
-  int retarget_steps = 100;
+  unsigned seed = 1;
+  double gain = 2.0;
+  int retarget_steps = 100;  ///< an unreachable target (e.g. inside the object) would hold a finger forever
+
+  template <class V>
+  void Visit(V& v) {
+    v("seed", seed, {"", AtLeast(0), "seed of the target choice"});
+    v("gain", gain, {"1/s", Above(0), "v = gain (target - p), limited by v_max_rcp / v_max_tcp"});
+    v("retarget_steps", retarget_steps, {"steps", AtLeast(1),
+        "a finger that has not reached its target after this many steps picks another"});
+  }
   void Validate() const;
 };
 
 /// Every parameter of one exploration; one constant set for all objects.
 struct ExplorationParams {
-  double control_period = 0.04;  ///< T [s], used when the backend clock does not move
+  double control_period = 0.04;
   Strategy strategy = Strategy::kPotentialField;
   NaiveParams naive;
   FieldParams field;
@@ -244,6 +322,22 @@ struct ExplorationParams {
   CouplingParams coupling;
   InitParams init;
   TerminationParams termination;
+
+  template <class V>
+  void Visit(V& v) {
+    v("control_period", control_period, {"s", OpenClosed(0, 1),
+        "control period T, used when the backend clock does not move"});
+    v("strategy", strategy, Choice(kStrategyNames, "which strategy moves the fingers (naive: the baseline)"));
+    VisitGroup(v, "naive", naive);
+    VisitGroup(v, "field", field);
+    VisitGroup(v, "velocity", velocity);
+    VisitGroup(v, "contact", contact);
+    VisitGroup(v, "deadlock", deadlock);
+    VisitGroup(v, "palm", palm);
+    VisitGroup(v, "coupling", coupling);
+    VisitGroup(v, "init", init);
+    VisitGroup(v, "termination", termination);
+  }
   void Validate() const;  ///< validates every member; throws naming "field.d_min" etc.
 };
 
