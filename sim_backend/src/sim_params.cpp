@@ -1,8 +1,7 @@
 #include "sim_params.hpp"
 
-#include <cmath>
+#include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -10,130 +9,90 @@
 namespace tactex::sim {
 namespace {
 
-void Check(bool ok, const std::string& field, const std::string& range, double value) {
-  if (ok) return;
-  std::ostringstream s;
-  s << "sim backend option '" << field << "' = " << value << " is out of range " << range;
-  throw std::invalid_argument(s.str());
+std::string Option(const std::string& name) { return "sim backend option '" + name + "'"; }
+
+// Range errors (hal::CheckParam's "<name> = <value> must be in <range>") as the backend's.
+template <class F>
+void AsOptionError(F check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("sim backend option ") + e.what());
+  }
 }
 
-void Range(double v, double lo, double hi, const std::string& f, bool lo_open = false) {
-  bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-  std::ostringstream r;
-  r << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-  Check(ok, f, r.str(), v);
-}
-
-// reads key into out if present; refuses unknown keys
-class Reader {
+// Reads every visited field from a YAML map, at its dotted name ("pads.dropout":
+// pads: {dropout: ...}); enums by name. Keys that no visited name uses are refused.
+class YamlReader {
  public:
-  Reader(const YAML::Node& n, std::string prefix) : node_(n), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsMap()) throw std::invalid_argument("sim backend option '" + prefix_ + "' must be a map");
+  // prefix: where root lies in the options, for messages ("pads.overrides.thumb_pad.")
+  YamlReader(const YAML::Node& root, std::string prefix) : root_(root), prefix_(std::move(prefix)) {
+    if (!root_.IsNull() && !root_.IsMap())
+      throw std::invalid_argument(prefix_.empty() ? "sim backend options must be a YAML map"
+                                                  : Option(prefix_.substr(0, prefix_.size() - 1)) + " must be a map");
   }
+
   template <class T>
-  void Get(const std::string& key, T* out) {
-    seen_.insert(key);
-    if (!node_ || !node_[key]) return;
+  void operator()(const std::string& name, T& field, const hal::ParamMeta& m) {
+    names_.insert(name);
+    const std::optional<YAML::Node> n = Find(root_, name, "");
+    if (!n) return;
     try {
-      *out = node_[key].as<T>();
+      if constexpr (hal::KindOf<T>() == hal::ParamKind::kEnum) {
+        const std::string s = n->as<std::string>();
+        const int i = hal::EnumIndex(m, s);
+        if (i < 0)
+          throw std::invalid_argument(Option(prefix_ + name) + " = '" + s + "' must be " + hal::EnumNamesText(m, true));
+        field = static_cast<T>(i);
+      } else {
+        field = n->as<T>();
+      }
     } catch (const YAML::Exception& e) {
-      throw std::invalid_argument("sim backend option '" + prefix_ + key + "' has the wrong type: " + e.what());
+      throw std::invalid_argument(Option(prefix_ + name) + " has the wrong type: " + e.what());
     }
   }
-  YAML::Node Child(const std::string& key) {
-    seen_.insert(key);
-    return node_ ? node_[key] : YAML::Node();
-  }
-  void RefuseUnknown() const {
-    if (!node_) return;
-    for (const auto& kv : node_) {
-      std::string k = kv.first.as<std::string>();
-      if (!seen_.count(k)) throw std::invalid_argument("unknown sim backend option '" + prefix_ + k + "'");
-    }
-  }
+
+  /// Throws for a key of the map that no visited name (nor `handled`) uses.
+  void RefuseUnknown(const std::set<std::string>& handled = {}) const { Refuse(root_, "", handled); }
 
  private:
-  YAML::Node node_;
+  // the node at dotted path below n (path so far: at), none if absent
+  std::optional<YAML::Node> Find(const YAML::Node& n, const std::string& path, const std::string& at) const {
+    if (!n.IsMap()) return std::nullopt;
+    const std::size_t dot = path.find('.');
+    const YAML::Node child = n[path.substr(0, dot)];
+    if (!child) return std::nullopt;
+    if (dot == std::string::npos) return child;
+    const std::string group = at + path.substr(0, dot);
+    if (!child.IsMap()) throw std::invalid_argument(Option(prefix_ + group) + " must be a map");
+    return Find(child, path.substr(dot + 1), group + ".");
+  }
+
+  void Refuse(const YAML::Node& n, const std::string& at, const std::set<std::string>& handled) const {
+    if (!n.IsMap()) return;
+    for (const auto& kv : n) {
+      const std::string key = at + kv.first.as<std::string>();
+      if (names_.count(key) || handled.count(key)) continue;
+      const auto group = names_.lower_bound(key + ".");
+      if (group == names_.end() || group->compare(0, key.size() + 1, key + ".") != 0)
+        throw std::invalid_argument("unknown " + Option(prefix_ + key));
+      Refuse(kv.second, key + ".", handled);
+    }
+  }
+
+  const YAML::Node& root_;
   std::string prefix_;
-  std::set<std::string> seen_;
+  std::set<std::string> names_;
 };
-
-PadSensorParams ParsePad(const YAML::Node& n, const std::string& prefix, PadSensorParams p) {
-  Reader r(n, prefix);
-  r.Get("resolution", &p.resolution_m);
-  r.Get("noise_std", &p.noise_std_m);
-  r.Get("dropout", &p.dropout);
-  r.RefuseUnknown();
-  return p;
-}
-
-void ParseTop(Reader& r, SimParams* p) {
-  r.Get("substeps", &p->substeps);
-  r.Get("solver", &p->solver);
-  r.Get("joint_projection", &p->joint_projection);
-  r.Get("solver_iterations", &p->solver_iterations);
-  r.Get("sor", &p->sor);
-  r.Get("erp", &p->erp);
-  r.Get("cfm", &p->cfm);
-  r.Get("contact_erp", &p->contact_erp);
-  r.Get("contact_cfm", &p->contact_cfm);
-  r.Get("contact_max_correcting_vel", &p->contact_max_correcting_vel);
-  r.Get("contact_surface_layer", &p->contact_surface_layer);
-  r.Get("friction", &p->friction);
-  r.Get("max_contacts_per_pair", &p->max_contacts_per_pair);
-  r.Get("mesh_contact_merge", &p->mesh_contact_merge_m);
-  r.Get("mesh_first_contacts", &p->mesh_first_contacts);
-  r.Get("capsule_mesh_collider", &p->capsule_mesh_collider);
-  r.Get("self_collision", &p->self_collision);
-  r.Get("rcp_max_force", &p->rcp_max_force);
-  r.Get("tcp_max_force", &p->tcp_max_force);
-  r.Get("palm_max_torque", &p->palm_max_torque);
-  r.Get("position_gain", &p->position_gain);
-  r.Get("min_link_mass", &p->min_link_mass);
-  r.Get("min_link_inertia", &p->min_link_inertia);
-  r.Get("max_linear_speed", &p->max_linear_speed);
-  r.Get("max_angular_speed", &p->max_angular_speed);
-  r.Get("fault_on_ode_message", &p->fault_on_ode_message);
-  r.Get("pad_region_margin", &p->pad_region_margin);
-  r.Get("seed", &p->seed);
-}
 
 }  // namespace
 
 void PadSensorParams::Validate(const std::string& prefix) const {
-  Range(resolution_m, 0.0, 0.05, prefix + "resolution");
-  Range(noise_std_m, 0.0, 0.05, prefix + "noise_std");
-  Range(dropout, 0.0, 1.0, prefix + "dropout");
+  AsOptionError([&] { hal::CheckParams(*this, prefix); });
 }
 
 void SimParams::Validate() const {
-  Range(substeps, 1, 10000, "substeps");
-  if (solver != "direct" && solver != "quickstep")
-    throw std::invalid_argument("sim backend option 'solver' = '" + solver + "' must be 'direct' or 'quickstep'");
-  Range(solver_iterations, 1, 1000, "solver_iterations");
-  Range(sor, 0.0, 2.0, "sor", true);
-  Range(erp, 0.0, 1.0, "erp");
-  Range(cfm, 0.0, 1.0, "cfm");
-  Range(contact_erp, 0.0, 1.0, "contact_erp");
-  Range(contact_cfm, 0.0, 1.0, "contact_cfm");
-  Range(contact_max_correcting_vel, 0.0, 100.0, "contact_max_correcting_vel");
-  Range(contact_surface_layer, 0.0, 0.01, "contact_surface_layer");
-  Range(friction, 0.0, 100.0, "friction");
-  Range(max_contacts_per_pair, 1, 64, "max_contacts_per_pair");
-  Range(mesh_contact_merge_m, 0.0, 0.01, "mesh_contact_merge");
-  if (capsule_mesh_collider != "tactex" && capsule_mesh_collider != "ode")
-    throw std::invalid_argument("sim backend option 'capsule_mesh_collider' = '" + capsule_mesh_collider +
-                                "' must be 'tactex' or 'ode'");
-  Range(rcp_max_force, 0.0, 1e4, "rcp_max_force", true);
-  Range(tcp_max_force, 0.0, 1e4, "tcp_max_force", true);
-  Range(palm_max_torque, 0.0, 1e4, "palm_max_torque", true);
-  Range(position_gain, 0.0, 1e4, "position_gain", true);
-  Range(min_link_mass, 0.0, 100.0, "min_link_mass");
-  Range(min_link_inertia, 0.0, 1.0, "min_link_inertia");
-  Range(max_linear_speed, 0.0, 1e6, "max_linear_speed", true);
-  Range(max_angular_speed, 0.0, 1e6, "max_angular_speed", true);
-  Range(pad_region_margin, 0.0, 0.05, "pad_region_margin");
-  pads.Validate("pads.");
+  AsOptionError([&] { hal::CheckParams(*this, ""); });
   for (const auto& [name, p] : pad_overrides) p.Validate("pads.overrides." + name + ".");
 }
 
@@ -146,25 +105,24 @@ SimParams SimParams::FromYaml(const std::string& text) {
     throw std::invalid_argument(std::string("sim backend options are not valid YAML: ") + e.what());
   }
   if (root.IsNull()) return p;
-  Reader r(root, "");
-  ParseTop(r, &p);
-  YAML::Node pads = r.Child("pads");
-  if (pads) {
-    Reader pr(pads, "pads.");
-    YAML::Node overrides = pr.Child("overrides");
-    // the pad-level keys are read by ParsePad below, mark them seen
-    for (const char* k : {"resolution", "noise_std", "dropout"}) pr.Child(k);
-    pr.RefuseUnknown();
-    YAML::Node base = YAML::Clone(pads);
-    base.remove("overrides");
-    p.pads = ParsePad(base, "pads.", p.pads);
-    if (overrides && !overrides.IsMap()) throw std::invalid_argument("sim backend option 'pads.overrides' must be a map");
+  YamlReader r(root, "");
+  p.Visit(r);
+  // each pad's own model: the keys of pads, starting from the model for every pad
+  const YAML::Node& top = root;
+  const YAML::Node pads = top.IsMap() ? top["pads"] : YAML::Node();
+  const YAML::Node overrides = pads && pads.IsMap() ? pads["overrides"] : YAML::Node();
+  if (overrides && !overrides.IsNull()) {
+    if (!overrides.IsMap()) throw std::invalid_argument(Option("pads.overrides") + " must be a map");
     for (const auto& kv : overrides) {
-      std::string name = kv.first.as<std::string>();
-      p.pad_overrides[name] = ParsePad(kv.second, "pads.overrides." + name + ".", p.pads);
+      const std::string name = kv.first.as<std::string>();
+      PadSensorParams pad = p.pads;
+      YamlReader pr(kv.second, "pads.overrides." + name + ".");
+      pad.Visit(pr);
+      pr.RefuseUnknown();
+      p.pad_overrides[name] = pad;
     }
   }
-  r.RefuseUnknown();
+  r.RefuseUnknown({"pads.overrides"});
   p.Validate();
   return p;
 }

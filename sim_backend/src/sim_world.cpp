@@ -37,7 +37,7 @@ SimWorld::SimWorld(std::shared_ptr<const hal::HandDescription> hand, std::shared
     throw std::invalid_argument("BackendConfig.control_period_s must be in (0, 10] s");
   params_.Validate();
   dt_ = control_period_s / params_.substeps;
-  own_capsule_contacts_ = params_.capsule_mesh_collider == "tactex";
+  own_capsule_contacts_ = params_.capsule_mesh_collider == CapsuleCollider::kTactex;
   world_ = dWorldCreate();
   threading_ = dThreadingAllocateSelfThreadedImplementation();
   if (!threading_) {
@@ -123,14 +123,14 @@ hal::Status SimWorld::Substep(int k) {
   {
     std::lock_guard<std::mutex> lock(OdeContext::StepMutex());
     dRandSetSeed(rand_seed_);
-    if (params_.solver == "direct") dWorldStep(world_, dt_);
+    if (params_.solver == Solver::kDirect) dWorldStep(world_, dt_);
     else dWorldQuickStep(world_, dt_);
     rand_seed_ = dRandGetSeed();
   }
   dJointGroupEmpty(contacts_);
   // quickstep's unconverged velocities do not survive the projection (it then
   // feeds energy into the arm): only the direct solver's nearly exact ones are projected
-  if (params_.joint_projection && params_.solver == "direct") ProjectJoints();
+  if (params_.joint_projection && params_.solver == Solver::kDirect) ProjectJoints();
   std::vector<std::string> msgs = OdeContext::TakeMessages();
   if (!msgs.empty() && params_.fault_on_ode_message) fault_ = msgs.front();
   if (fault_.empty()) fault_ = CheckBodies();

@@ -142,7 +142,7 @@ class SimWorld {
   std::unique_ptr<OdeTriMeshData> mesh_data_;  // mesh objects
   std::unique_ptr<CapsuleMeshCollider> capsule_collider_;  // mesh objects: the tree over its triangles
   Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();  // world in the object's frame
-  bool own_capsule_contacts_ = false;  // capsule_mesh_collider == "tactex", read once
+  bool own_capsule_contacts_ = false;  // capsule_mesh_collider == kTactex, read once
 
   std::vector<dBodyID> bodies_;
   std::vector<std::string> body_names_;
