@@ -9,8 +9,14 @@ if(TARGET tactex_dds)
   add_executable(tactex
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_outputs.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_params.cpp)
   target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json Threads::Threads)
+  # `tactex params --backend-params sim` lists the sim options (header only: no ODE linked)
+  if(TARGET tactex_sim_core)
+    target_include_directories(tactex PRIVATE ${CMAKE_SOURCE_DIR}/sim_backend/src)
+    target_compile_definitions(tactex PRIVATE TACTEX_HAVE_SIM_PARAMS=1)
+  endif()
 
   # the apps load plugins by name: build them along
   foreach(plugin tactex_backend_stub tactex_backend_sim tactex-goal-worker)

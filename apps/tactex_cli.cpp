@@ -1,6 +1,7 @@
 // tactex: client CLI of the exploration service.
 //   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
 //   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes
+//   tactex params [--json] [--backend-params sim]
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/params.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
@@ -121,6 +123,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   std::signal(SIGTERM, OnSignal);
   Common conn = c;
   std::unique_ptr<dds::ExplorationService> service;
+  // the service's parameters before the goal's: known for a --local one
+  exploration::ExplorationParams service_params;
   if (local) {
     // an in-process service on a transport private to this process: not
     // discoverable from any other (docs/ARCHITECTURE.md)
@@ -138,6 +142,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
                      : dds::ExplorationService::LogFn());
     service->Start();
     if (steps <= 0) goal.max_steps = cfg.default_steps;
+    service_params.control_period = cfg.control_period_s;
+    service_params.termination.max_steps = cfg.default_steps;
   }
   const int budget = goal.max_steps > 0 ? goal.max_steps : 2500;
   ProgressBar bar(budget, !quiet);
@@ -284,6 +290,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   info.strategy = exploration::StrategyName(strat);
   info.object = goal.object;
   info.params = goal.params;
+  info.params_in_force = service_params;
+  exploration::ApplyParamOverrides(goal.params, &*info.params_in_force);
+  if (goal.max_steps > 0) info.params_in_force->termination.max_steps = goal.max_steps;
   info.partial = partial;
   {
     std::lock_guard<std::mutex> lock(m);
@@ -463,6 +472,13 @@ int main(int argc, char** argv) {
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
   bool scenes_json = false;
   scenes->add_flag("--json", scenes_json, "as a JSON list with the paper's reference values");
+  auto* params_cmd = app.add_subcommand("params", "every exploration parameter (--param NAME=VALUE): name, default, "
+                                                  "unit, range, meaning");
+  bool params_json = false;
+  std::string backend_params;
+  params_cmd->add_flag("--json", params_json, "as a JSON array of objects");
+  params_cmd->add_option("--backend-params", backend_params, "the backend's options (--backend-options) instead")
+      ->check(CLI::IsMember({"sim"}));
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -480,6 +496,10 @@ int main(int argc, char** argv) {
         std::cout << s.name << "  instance " << s.instance << "  backend " << s.backend << "  host " << s.host
                   << " pid " << s.pid << "  running " << s.running << "/" << s.max_concurrent_goals << "  queued "
                   << s.queued << "/" << s.max_queued_goals << "\n";
+      return 0;
+    }
+    if (*params_cmd) {
+      std::cout << cli::ParamsListing(params_json, backend_params);
       return 0;
     }
     if (*scenes) {

@@ -4,7 +4,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "tactex/dds/protocol.hpp"
+#include "tactex/exploration/params.hpp"
 
 namespace tactex::cli {
 
@@ -29,6 +32,9 @@ struct RunInfo {
   bool local = false;
   std::optional<hal::ObjectSpec> object;  ///< the scene object, for plots
   std::vector<std::pair<std::string, double>> params;  ///< overrides sent with the goal
+  /// The exploration parameters of the goal (defaults, the service's control
+  /// period and step budget when known, the overrides), for report.json; none for a fetch.
+  std::optional<exploration::ExplorationParams> params_in_force;
   int attractive_initial = 0;
   std::uint32_t chunks_received = 0;
   bool chunks_complete = false;
@@ -43,5 +49,11 @@ struct RunInfo {
 std::string ScenesJson();
 
 std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalResult& r, const RunInfo& info);
+
+/// Every parameter of p by dotted name (ExplorationParams::Visit): numbers, bools, enum names.
+nlohmann::json ParamsJson(const exploration::ExplorationParams& p);
+/// `tactex params`: one line a parameter (name, default, unit, range, meaning)
+/// or, json, a JSON array of objects; backend "sim": the sim backend's options.
+std::string ParamsListing(bool json, const std::string& backend);
 
 }  // namespace tactex::cli

@@ -81,6 +81,7 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["strategy"] = info.strategy;
   if (info.object) j["object"] = ObjectJson(*info.object);
   j["thresholds"] = ThresholdsJson(info);
+  if (info.params_in_force) j["params"] = ParamsJson(*info.params_in_force);
   j["final_state"] = dds::GoalStateName(r.state);
   j["partial"] = info.partial;
   j["reason"] = dds::ReasonCodeName(r.code);

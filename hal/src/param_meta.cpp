@@ -59,11 +59,10 @@ std::string EnumNamesText(const ParamMeta& m, bool quoted) {
 }
 
 std::string AllowedText(ParamKind kind, const ParamMeta& m) {
-  const std::string unit = *m.unit ? std::string(" ") + m.unit : "";
   switch (kind) {
-    case ParamKind::kReal: return m.range.Text() + unit;
-    case ParamKind::kInt: return (m.range.odd ? "odd integer in " : "integer in ") + m.range.Text() + unit;
-    case ParamKind::kBool: return "0 or 1";
+    case ParamKind::kReal: return m.range.Text();
+    case ParamKind::kInt: return (m.range.odd ? "odd integer in " : "integer in ") + m.range.Text();
+    case ParamKind::kBool: return "false (0) or true (1)";
     case ParamKind::kEnum: {
       std::string t;
       for (int i = 0; i < m.name_count; ++i)

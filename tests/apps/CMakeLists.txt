@@ -15,6 +15,8 @@ add_test(NAME apps.explore_rejects_an_unknown_parameter
   COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --param field.warp=1 --out ${CMAKE_BINARY_DIR}/bad_param)
 set_tests_properties(apps.explore_rejects_an_unknown_parameter PROPERTIES
   PASS_REGULAR_EXPRESSION "field.warp")
+add_test(NAME apps.params_lists_every_parameter
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/params_listing_test.py ${_tactex})
 # what a user reads: the exit status, every output file, report.json's fields
 set(_report_test /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/explore_report_test.py ${_tactex})
 add_test(NAME apps.explore_stub_writes_every_output

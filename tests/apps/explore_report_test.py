@@ -45,6 +45,13 @@ def main():
             failures.append(f"partial {report.get('partial')!r}, expected false")
         if report.get("contacts", 0) <= 0 or report.get("contacts") != report.get("cloud_points"):
             failures.append(f"contacts {report.get('contacts')} / cloud_points {report.get('cloud_points')}")
+        listed = subprocess.run([a.tactex, "params", "--json"], capture_output=True, text=True, timeout=60)
+        names = {r["name"] for r in json.loads(listed.stdout)} if listed.returncode == 0 else set()
+        if set(report.get("params", {})) != names:
+            failures.append(f"report.json params and `tactex params --json` differ: "
+                            f"{sorted(set(report.get('params', {})) ^ names)}")
+        if report.get("params", {}).get("termination.max_steps") != a.steps:
+            failures.append(f"params termination.max_steps {report.get('params', {}).get('termination.max_steps')}")
         if a.min_coverage is not None and not report.get("coverage_5mm", 0.0) >= a.min_coverage:
             failures.append(f"coverage_5mm {report.get('coverage_5mm')} below {a.min_coverage}")
     if failures:

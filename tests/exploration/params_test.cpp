@@ -125,7 +125,7 @@ TEST(ParamDescriptions, RelationsBetweenFieldsAreChecked) {
 TEST(ParamDescriptions, OverrideErrorsNameTheFieldAndWhatItTakes) {
   EXPECT_EQ(OverrideErrorOf("velocity.window_n", 2.5),
             "params.velocity.window_n = 2.5: must be odd integer in [3, 15] (|value| <= 1e9)");
-  EXPECT_EQ(OverrideErrorOf("palm.enabled", 2), "params.palm.enabled = 2: must be 0 or 1");
+  EXPECT_EQ(OverrideErrorOf("palm.enabled", 2), "params.palm.enabled = 2: must be false (0) or true (1)");
   EXPECT_EQ(OverrideErrorOf("strategy", 3), "params.strategy = 3: must be 0 (field), 1 (naive)");
   EXPECT_EQ(OverrideErrorOf("field.warp", 1), "params.field.warp: unknown parameter");
   EXPECT_EQ(OverrideErrorOf("field.d_min", std::nan("")), "params.field.d_min: value is not finite");

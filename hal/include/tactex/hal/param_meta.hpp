@@ -66,8 +66,8 @@ constexpr ParamKind KindOf() {
   else return ParamKind::kReal;
 }
 
-/// What a parameter accepts, in words: "[0.005, 0.5] m", "integer in [1, 100]",
-/// "0 or 1", "field (0), naive (1)".
+/// What a parameter accepts, in words (without the unit): "[0.005, 0.5]", "integer in [1, 100]",
+/// "false (0) or true (1)", "field (0), naive (1)".
 std::string AllowedText(ParamKind kind, const ParamMeta& m);
 /// "name" of an enum, or "" if out of the table.
 std::string EnumText(const ParamMeta& m, int value);
