@@ -11,7 +11,7 @@ if(TARGET tactex_dds)
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_outputs.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_params.cpp)
-  target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
   # `tactex params --backend-params sim` lists the sim options (header only: no ODE linked)
   if(TARGET tactex_sim_core)
     target_include_directories(tactex PRIVATE ${CMAKE_SOURCE_DIR}/sim_backend/src)

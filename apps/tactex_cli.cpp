@@ -1,5 +1,5 @@
 // tactex: client CLI of the exploration service.
-//   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
+//   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] [--params-file YAML] --out DIR
 //   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes
 //   tactex params [--json] [--backend-params sim]
 #include <unistd.h>
@@ -104,7 +104,7 @@ struct LocalService {
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
             const std::string& out_dir, const std::vector<std::string>& params, double timeout_s,
-            const std::string& strategy, bool quiet) {
+            const std::string& strategy, bool quiet, const std::string& params_file) {
   const bool local = ls.enabled;
   dds::GoalSpec goal = cli::MakeGoal(obj);
   goal.max_steps = steps;
@@ -113,6 +113,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     throw std::invalid_argument("--strategy '" + strategy + "' is not one of field, naive");
   }
   if (strat != exploration::Strategy::kPotentialField) goal.params.emplace_back("strategy", static_cast<int>(strat));
+  if (!params_file.empty())
+    for (const auto& p : cli::ReadParamsFile(params_file)) goal.params.push_back(p);
   for (const std::string& p : params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("--param wants NAME=VALUE, got '" + p + "'");
@@ -287,12 +289,12 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   info.service = conn.service;
   info.instance = client.InstanceOf(id);
   info.local = local;
-  info.strategy = exploration::StrategyName(strat);
   info.object = goal.object;
   info.params = goal.params;
   info.params_in_force = service_params;
   exploration::ApplyParamOverrides(goal.params, &*info.params_in_force);
   if (goal.max_steps > 0) info.params_in_force->termination.max_steps = goal.max_steps;
+  info.strategy = exploration::StrategyName(info.params_in_force->strategy);
   info.partial = partial;
   {
     std::lock_guard<std::mutex> lock(m);
@@ -439,7 +441,11 @@ int main(int argc, char** argv) {
   explore->add_option("--mesh", obj.mesh, "mesh file (OBJ)");
   explore->add_option("--pose", obj.pose, "X,Y,Z,ROLL,PITCH,YAW [m, rad]")->delimiter(',')->expected(6);
   explore->add_option("--steps", steps, "step budget (default: the service's)")->check(CLI::Range(1, 10000000));
-  explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE");
+  explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE (tactex params)");
+  std::string params_file;
+  explore->add_option("--params-file", params_file,
+                      "exploration parameters from YAML (field: {d_min: 0.01}); --param wins")
+      ->check(CLI::ExistingFile);
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
   explore->add_option("--out", out_dir, "output folder")->required();
   bool quiet = false;
@@ -486,7 +492,7 @@ int main(int argc, char** argv) {
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
       if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))
         throw std::invalid_argument("--backend-options and --config configure the --local service: give --local");
-      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet);
+      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file);
     }
     if (*status) return Status(c, goal_id);
     if (*fetch) return Fetch(c, goal_id, fetch_out);

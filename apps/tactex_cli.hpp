@@ -52,6 +52,11 @@ std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalRes
 
 /// Every parameter of p by dotted name (ExplorationParams::Visit): numbers, bools, enum names.
 nlohmann::json ParamsJson(const exploration::ExplorationParams& p);
+/// The overrides in a YAML file of ExplorationParams' names, nested
+/// ("field: {d_min: 0.01}") or dotted, arrays as sequences, bools as true /
+/// false, enums by name ("strategy: naive"). Throws std::invalid_argument
+/// naming an unknown parameter or a value of the wrong kind.
+std::vector<std::pair<std::string, double>> ReadParamsFile(const std::string& path);
 /// `tactex params`: one line a parameter (name, default, unit, range, meaning)
 /// or, json, a JSON array of objects; backend "sim": the sim backend's options.
 std::string ParamsListing(bool json, const std::string& backend);

@@ -1,10 +1,13 @@
 // `tactex params`: every parameter with its default, unit, range and meaning,
 // and the parameters of a run in report.json, from the structs' Visit lists.
 #include <algorithm>
+#include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "tactex/exploration/params.hpp"
 #include "tactex_cli.hpp"
@@ -33,7 +36,66 @@ std::vector<hal::ParamInfo> Rows(const std::string& backend) {
   throw std::invalid_argument("--backend-params: no parameter list for backend '" + backend + "'");
 }
 
+// the scalars of a YAML tree by dotted name: maps nest ("field: {d_min: 0.01}"),
+// sequences are arrays ("coupling: {k: [0.3, 0.4, 0.4, 1, 1]}")
+void Flatten(const YAML::Node& n, const std::string& name, std::vector<std::pair<std::string, std::string>>* out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) Flatten(kv.second, (name.empty() ? "" : name + ".") + kv.first.as<std::string>(), out);
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) Flatten(n[i], name + "[" + std::to_string(i) + "]", out);
+  } else if (n.IsScalar()) {
+    out->emplace_back(name, n.Scalar());
+  } else if (!n.IsNull()) {
+    throw std::invalid_argument("params file: '" + name + "' has no value");
+  }
+}
+
+// the override value of the parameter called name written as text: a number,
+// a bool as true / false, an enum by name
+struct TextValue {
+  const std::string& name;
+  const std::string& text;
+  bool found = false;
+  std::optional<double> value;
+  std::string allowed;
+
+  template <class T>
+  void operator()(const std::string& field_name, T&, const hal::ParamMeta& m) {
+    if (field_name != name) return;
+    found = true;
+    constexpr hal::ParamKind kind = hal::KindOf<T>();
+    allowed = hal::AllowedText(kind, m);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() && *end == '\0') value = v;
+    else if (kind == hal::ParamKind::kBool && (text == "true" || text == "false")) value = text == "true";
+    else if (kind == hal::ParamKind::kEnum && hal::EnumIndex(m, text) >= 0) value = hal::EnumIndex(m, text);
+  }
+};
+
 }  // namespace
+
+std::vector<std::pair<std::string, double>> ReadParamsFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("params file '" + path + "': " + e.what());
+  }
+  std::vector<std::pair<std::string, std::string>> scalars;
+  Flatten(root, "", &scalars);
+  exploration::ExplorationParams defaults;
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [name, text] : scalars) {
+    TextValue t{name, text, false, std::nullopt, ""};
+    defaults.Visit(t);
+    if (!t.found) throw std::invalid_argument("params file '" + path + "': unknown parameter " + name);
+    if (!t.value)
+      throw std::invalid_argument("params file '" + path + "': " + name + " = '" + text + "' must be " + t.allowed);
+    out.emplace_back(name, *t.value);
+  }
+  return out;
+}
 
 nlohmann::json ParamsJson(const exploration::ExplorationParams& p) {
   nlohmann::json j = nlohmann::json::object();

@@ -23,6 +23,18 @@ add_test(NAME apps.explore_stub_writes_every_output
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_run --steps 200
           -- --local --backend stub --scene sphere_r50_close --steps 200)
 set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES TIMEOUT 300)
+# exploration parameters from a YAML file (nested, arrays, bools and enums by name)
+add_test(NAME apps.explore_reads_a_params_file
+  COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_params_file --steps 100
+          --param strategy=naive --param coupling.k[1]=0.5 --param palm.enabled=False --param naive.seed=7
+          -- --local --backend stub --scene sphere_r50_close --steps 100
+             --params-file ${CMAKE_CURRENT_SOURCE_DIR}/params_file.yaml)
+set_tests_properties(apps.explore_reads_a_params_file PROPERTIES TIMEOUT 300)
+add_test(NAME apps.explore_rejects_an_unknown_parameter_in_a_params_file
+  COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close
+          --params-file ${CMAKE_CURRENT_SOURCE_DIR}/params_file_bad.yaml --out ${CMAKE_BINARY_DIR}/bad_params_file)
+set_tests_properties(apps.explore_rejects_an_unknown_parameter_in_a_params_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown parameter field.warp")
 # the stub unpaced through --backend-options: its full run covers its virtual
 # sphere (0.962 measured)
 add_test(NAME apps.explore_stub_unpaced_reports_its_coverage

@@ -2,7 +2,7 @@
 """Runs `tactex explore ... --out DIR` and checks what a user reads: the exit
 status, every output file, and report.json's fields.
 
-usage: explore_report_test.py TACTEX OUT_DIR [--steps N] [--min-coverage C] -- EXPLORE_ARGS...
+usage: explore_report_test.py TACTEX OUT_DIR [--steps N] [--min-coverage C] [--param NAME=VALUE]... -- EXPLORE_ARGS...
 """
 import argparse
 import json
@@ -21,6 +21,7 @@ def main():
     p.add_argument("out")
     p.add_argument("--steps", type=int, required=True, help="the step count report.json must show")
     p.add_argument("--min-coverage", type=float, default=None, help="coverage_5mm floor, 0..1")
+    p.add_argument("--param", action="append", default=[], help="NAME=VALUE report.json's params must show")
     a = p.parse_args(argv[:sep])
     cmd = [a.tactex, "explore", *argv[sep + 1:], "--quiet", "--out", a.out]
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
@@ -52,6 +53,10 @@ def main():
                             f"{sorted(set(report.get('params', {})) ^ names)}")
         if report.get("params", {}).get("termination.max_steps") != a.steps:
             failures.append(f"params termination.max_steps {report.get('params', {}).get('termination.max_steps')}")
+        for nv in a.param:
+            name, value = nv.split("=", 1)
+            if str(report.get("params", {}).get(name)) != value:
+                failures.append(f"params {name} = {report.get('params', {}).get(name)!r}, expected {value}")
         if a.min_coverage is not None and not report.get("coverage_5mm", 0.0) >= a.min_coverage:
             failures.append(f"coverage_5mm {report.get('coverage_5mm')} below {a.min_coverage}")
     if failures:

@@ -90,8 +90,9 @@ TEST(SimParams, EveryDescribedOptionRoundTripsThroughYaml) {
                                  : r.name.substr(0, dot) + ": {" + r.name.substr(dot + 1) + ": " + other + "}";
     SimParams p;
     ASSERT_NO_THROW(p = SimParams::FromYaml(yaml)) << yaml;
-    for (const hal::ParamInfo& a : hal::ListParams(p))
+    for (const hal::ParamInfo& a : hal::ListParams(p)) {
       if (a.name == r.name) EXPECT_NE(a.value, r.value) << yaml;
+    }
   }
 }
 

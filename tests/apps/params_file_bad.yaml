@@ -1,0 +1,2 @@
+field:
+  warp: 1
