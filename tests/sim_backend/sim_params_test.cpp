@@ -91,7 +91,9 @@ TEST(SimParams, EveryDescribedOptionRoundTripsThroughYaml) {
     SimParams p;
     ASSERT_NO_THROW(p = SimParams::FromYaml(yaml)) << yaml;
     for (const hal::ParamInfo& a : hal::ListParams(p)) {
-      if (a.name == r.name) EXPECT_NE(a.value, r.value) << yaml;
+      if (a.name == r.name) {
+        EXPECT_NE(a.value, r.value) << yaml;
+      }
     }
   }
 }
