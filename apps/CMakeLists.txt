@@ -1,6 +1,5 @@
 add_executable(tactex-hal-demo hal_demo.cpp)
 target_link_libraries(tactex-hal-demo PRIVATE tactex::hal)
-target_compile_definitions(tactex-hal-demo PRIVATE TACTEX_DEFAULT_URDF="${CMAKE_SOURCE_DIR}/models/tactex_hand.urdf")
 add_dependencies(tactex-hal-demo tactex_backend_stub)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.apps.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.apps.cmake)

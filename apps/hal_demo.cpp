@@ -6,13 +6,14 @@
 #include <string>
 
 #include "tactex/hal/hardware_handle.hpp"
+#include "tactex/hal/resources.hpp"
 
 using namespace tactex::hal;
 
 int main(int argc, char** argv) {
-  const std::string urdf = argc > 1 ? argv[1] : TACTEX_DEFAULT_URDF;
   const std::string backend = argc > 2 ? argv[2] : "stub";
   try {
+    const std::string urdf = argc > 1 ? argv[1] : FindResource(ResourceKind::kModel, "tactex_hand.urdf");
     auto hand = HandDescription::FromUrdfFile(urdf);
     std::printf("model '%s': %zu links, %d dofs, %zu RCPs, %zu pads\n", hand->name().c_str(),
                 hand->links().size(), hand->num_dofs(), hand->rcps().size(), hand->pads().size());

@@ -1,6 +1,6 @@
 // tactex: client CLI of the exploration service.
 //   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] --out DIR
-//   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes
+//   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes | resources
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
 #include "tactex/exploration/params.hpp"
+#include "tactex/hal/resources.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
 
@@ -463,6 +464,7 @@ int main(int argc, char** argv) {
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
   bool scenes_json = false;
   scenes->add_flag("--json", scenes_json, "as a JSON list with the paper's reference values");
+  auto* resources = app.add_subcommand("resources", "where shipped files are looked up: kind and directory, in search order");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -491,6 +493,11 @@ int main(int argc, char** argv) {
         const auto s = tactex::scenes::LoadScene(name);
         std::cout << s.name << "  " << s.description << "\n";
       }
+      return 0;
+    }
+    if (*resources) {
+      for (const auto kind : hal::kResourceKinds)
+        for (const auto& dir : hal::ResourceSearchPath(kind)) std::cout << hal::ResourceKindName(kind) << "  " << dir << "\n";
       return 0;
     }
   } catch (const std::exception& e) {

@@ -2,27 +2,17 @@
 
 #include <dlfcn.h>
 
-#include <cstdlib>
 #include <algorithm>
 #include <filesystem>
 #include <regex>
-#include <sstream>
 #include <stdexcept>
+
+#include "tactex/hal/resources.hpp"
 
 namespace tactex::hal {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> SplitPath(const char* text) {
-  std::vector<std::string> out;
-  if (!text) return out;
-  std::stringstream ss(text);
-  for (std::string p; std::getline(ss, p, ':');) {
-    if (!p.empty()) out.push_back(p);
-  }
-  return out;
-}
 
 bool ValidName(const std::string& n) {
   static const std::regex kName("[a-z0-9_]{1,64}");
@@ -32,9 +22,7 @@ bool ValidName(const std::string& n) {
 }  // namespace
 
 PluginLoader::PluginLoader(std::vector<std::string> extra_paths) : search_path_(std::move(extra_paths)) {
-  for (auto& p : SplitPath(std::getenv("TACTEX_PLUGIN_PATH"))) search_path_.push_back(p);
-  search_path_.push_back(TACTEX_PLUGIN_BUILD_DIR);
-  search_path_.push_back(TACTEX_PLUGIN_INSTALL_DIR);
+  for (auto& p : ResourceSearchPath(ResourceKind::kPlugin)) search_path_.push_back(std::move(p));
 }
 
 std::string PluginLoader::LibraryFileName(const std::string& name) {
@@ -82,7 +70,7 @@ LoadedBackend PluginLoader::Load(const std::string& name) const {
     return out;
   }
   throw std::runtime_error("backend '" + name + "' not found; tried:" + tried +
-                           "\n(set TACTEX_PLUGIN_PATH to add a directory)");
+                           "\n(set " + ResourceEnvVar(ResourceKind::kPlugin) + " to add a directory)");
 }
 
 std::vector<std::string> PluginLoader::Available() const {

@@ -25,14 +25,6 @@ tactex_layer_library(tactex_dds dds)
 target_link_libraries(tactex_dds
   PUBLIC tactex::exploration tactex::hal
   PRIVATE tactex::idl yaml-cpp SQLite::SQLite3 OpenSSL::Crypto Threads::Threads)
-set(TACTEX_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/tactex/config)
-target_compile_definitions(tactex_dds PRIVATE
-  TACTEX_CONFIG_BUILD_DIR="${CMAKE_SOURCE_DIR}/config"
-  TACTEX_CONFIG_INSTALL_DIR="${TACTEX_CONFIG_INSTALL_DIR}"
-  TACTEX_MODEL_BUILD_DIR="${TACTEX_MODEL_BUILD_DIR}"
-  TACTEX_MODEL_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}"
-  TACTEX_WORKER_BUILD_PATH="${CMAKE_BINARY_DIR}/services/dds/tactex-goal-worker"
-  TACTEX_WORKER_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBEXECDIR}/tactex/tactex-goal-worker")
 
 # One running goal's backend in its own process (ServiceConfig::goal_isolation):
 # started by the service, spoken to over two pipes (src/worker_pipe.hpp).

@@ -2,6 +2,3 @@
 add_library(tactex_scenes SHARED src/scene.cpp)
 tactex_layer_library(tactex_scenes scenes)
 target_link_libraries(tactex_scenes PUBLIC tactex::hal PRIVATE yaml-cpp)
-target_compile_definitions(tactex_scenes PRIVATE
-  TACTEX_SCENE_DIR="${CMAKE_SOURCE_DIR}/models/scenes"
-  TACTEX_SCENE_INSTALL_DIR="${TACTEX_MODEL_INSTALL_DIR}/scenes")

@@ -1,11 +1,15 @@
 #include "tactex/dds/service_config.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
+
+#include "tactex/hal/resources.hpp"
 
 namespace tactex::dds {
 namespace {
@@ -154,30 +158,18 @@ ServiceConfig LoadServiceConfig(const std::string& path, ServiceConfig base) {
   return ParseServiceConfig(ss.str(), std::move(base));
 }
 
-namespace {
-std::string FirstExisting(const std::string& a, const std::string& b) {
-  if (std::ifstream(a).good()) return a;
-  return b;
-}
-}  // namespace
-
 std::string DefaultQosProfileFile() {
   if (const char* env = std::getenv("TACTEX_QOS_PROFILE")) return env;
-  return FirstExisting(TACTEX_CONFIG_BUILD_DIR "/tactex_qos.xml", TACTEX_CONFIG_INSTALL_DIR "/tactex_qos.xml");
+  return hal::FindResource(hal::ResourceKind::kConfig, "tactex_qos.xml");
 }
 
-std::string DefaultUrdfFile() {
-  return FirstExisting(TACTEX_MODEL_BUILD_DIR "/tactex_hand.urdf", TACTEX_MODEL_INSTALL_DIR "/tactex_hand.urdf");
-}
+std::string DefaultUrdfFile() { return hal::FindResource(hal::ResourceKind::kModel, "tactex_hand.urdf"); }
 
 std::string DefaultWorkerExecutable() {
   if (const char* env = std::getenv("TACTEX_GOAL_WORKER")) return env;
-  return FirstExisting(TACTEX_WORKER_BUILD_PATH, TACTEX_WORKER_INSTALL_PATH);
+  return hal::FindResource(hal::ResourceKind::kGoalWorker, "tactex-goal-worker");
 }
 
-std::string DefaultModelDir() {
-  return std::ifstream(TACTEX_MODEL_BUILD_DIR "/tactex_hand.urdf").good() ? TACTEX_MODEL_BUILD_DIR
-                                                                          : TACTEX_MODEL_INSTALL_DIR;
-}
+std::string DefaultModelDir() { return std::filesystem::path(DefaultUrdfFile()).parent_path().string(); }
 
 }  // namespace tactex::dds

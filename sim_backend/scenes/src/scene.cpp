@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -10,6 +9,8 @@
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
+
+#include "tactex/hal/resources.hpp"
 
 namespace tactex::scenes {
 namespace {
@@ -132,18 +133,7 @@ Scene ParseScene(const std::string& text, const std::string& base_dir, const std
   return sc;
 }
 
-std::vector<std::string> SceneSearchPath() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("TACTEX_SCENE_PATH")) {
-    std::stringstream ss(env);
-    std::string d;
-    while (std::getline(ss, d, ':'))
-      if (!d.empty()) dirs.push_back(d);
-  }
-  dirs.push_back(TACTEX_SCENE_DIR);
-  dirs.push_back(TACTEX_SCENE_INSTALL_DIR);
-  return dirs;
-}
+std::vector<std::string> SceneSearchPath() { return hal::ResourceSearchPath(hal::ResourceKind::kScene); }
 
 std::vector<std::string> ListScenes() {
   std::set<std::string> names;
@@ -162,12 +152,11 @@ Scene LoadScene(const std::string& name_or_path) {
   if (is_path) {
     file = name_or_path;
   } else {
-    for (const auto& d : SceneSearchPath()) {
-      std::error_code ec;
-      fs::path f = fs::path(d) / (name_or_path + ".yaml");
-      if (fs::is_regular_file(f, ec)) { file = f; break; }
+    try {
+      file = hal::FindResource(hal::ResourceKind::kScene, name_or_path + ".yaml");
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
     }
-    if (file.empty()) throw std::invalid_argument("scene '" + name_or_path + "' not found on the scene search path");
   }
   std::ifstream in(file);
   if (!in) throw std::invalid_argument("scene file '" + file.string() + "' cannot be read");

@@ -17,8 +17,8 @@ struct LoadedBackend {
 };
 
 /// Finds backend plugins (libtactex_backend_<name>.so) on a search path and
-/// instantiates them. Search order: explicit paths, $TACTEX_PLUGIN_PATH
-/// (colon separated), the build tree, the install tree.
+/// instantiates them. Search order: explicit paths, then
+/// ResourceSearchPath(ResourceKind::kPlugin) (resources.hpp).
 class PluginLoader {
  public:
   explicit PluginLoader(std::vector<std::string> extra_paths = {});

@@ -87,11 +87,16 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig bas
 /// Every field as YAML that ParseServiceConfig reads back to the same config.
 std::string ToYaml(const ServiceConfig& config);
 
-/// The shipped files (source tree during development, install tree after).
+/// The shipped files, found by hal::FindResource (tactex/hal/resources.hpp;
+/// the source and build trees for a build-tree library, the install prefix
+/// otherwise); each throws std::runtime_error naming the paths tried.
+/// The QoS profile: $TACTEX_QOS_PROFILE (a file), else config/tactex_qos.xml.
 std::string DefaultQosProfileFile();
+/// models/tactex_hand.urdf.
 std::string DefaultUrdfFile();
+/// The directory of DefaultUrdfFile() (meshes lie under it).
 std::string DefaultModelDir();
-/// tactex-goal-worker: $TACTEX_GOAL_WORKER, else the build tree's, else the install's.
+/// tactex-goal-worker: $TACTEX_GOAL_WORKER (a file), else the worker directory's.
 std::string DefaultWorkerExecutable();
 
 }  // namespace tactex::dds

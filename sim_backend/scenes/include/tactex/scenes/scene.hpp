@@ -17,9 +17,10 @@ struct Scene {
   int paper_reconfigurations = 0;  ///< N_r reported by the paper, 0 if none
 };
 
-/// Directories searched for scene files, in order: $TACTEX_SCENE_PATH
-/// (colon separated), the source tree's models/scenes, the installed
-/// share/tactex/models/scenes.
+/// Directories searched for scene files, in order:
+/// hal::ResourceSearchPath(hal::ResourceKind::kScene) ($TACTEX_SCENE_PATH,
+/// then the source tree's models/scenes or the install's
+/// share/tactex/models/scenes; tactex/hal/resources.hpp).
 std::vector<std::string> SceneSearchPath();
 
 /// Names (file stems) of every *.yaml scene on the search path, sorted, no
