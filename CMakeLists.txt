@@ -11,6 +11,7 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${CMAKE_SOURCE_DIR}/cmake/TactexInstall.cmake)
 include(${CMAKE_SOURCE_DIR}/cmake/TactexLayer.cmake)
 
 option(TACTEX_BUILD_TESTS "Build the test suite" ON)
@@ -19,9 +20,10 @@ option(TACTEX_BUILD_DDS "Build the DDS service and apps" ON)
 
 # plugins land beside each other in the build tree so the loader finds them
 set(TACTEX_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
-set(TACTEX_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/tactex)
-set(TACTEX_MODEL_BUILD_DIR ${CMAKE_SOURCE_DIR}/models)
-set(TACTEX_MODEL_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/tactex/models)
+# installed: each program, plugin and library has a RUNPATH relative to its
+# own file (tactex_install_rpath), plus the directories of dependencies
+# outside the system's
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 add_compile_options(-Wall -Wextra -fno-math-errno)
 
@@ -62,3 +64,9 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/tactexConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/tactexConfig.cmake ${CMAKE_BINARY_DIR}/tactexConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tactex)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/models)
+install(PROGRAMS
+  scripts/make_security.sh scripts/generate_hand_urdf.py scripts/make_telephone_receiver.py
+  scripts/tactex_cylinder_regions.py scripts/tactex_experiments.py scripts/tactex_plot.py scripts/tactex_sweep.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/scripts)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

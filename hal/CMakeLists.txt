@@ -40,3 +40,4 @@ target_link_libraries(tactex_backend_stub PRIVATE tactex::hal yaml-cpp)
 set_target_properties(tactex_backend_stub PROPERTIES
   PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${TACTEX_PLUGIN_BUILD_DIR})
 install(TARGETS tactex_backend_stub LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tactex)
+tactex_install_rpath(tactex_backend_stub ${CMAKE_INSTALL_LIBDIR}/tactex)

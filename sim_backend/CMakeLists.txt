@@ -39,6 +39,7 @@ set_target_properties(tactex_backend_sim PROPERTIES
   PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${TACTEX_PLUGIN_BUILD_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 install(TARGETS tactex_backend_sim LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tactex)
+tactex_install_rpath(tactex_backend_sim ${CMAKE_INSTALL_LIBDIR}/tactex)
 
 if(TACTEX_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -31,5 +31,6 @@ target_link_libraries(tactex_dds
 add_executable(tactex-goal-worker src/worker_main.cpp)
 target_link_libraries(tactex-goal-worker PRIVATE tactex_dds tactex::idl yaml-cpp Threads::Threads)
 install(TARGETS tactex-goal-worker DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/tactex)
+tactex_install_rpath(tactex-goal-worker ${CMAKE_INSTALL_LIBEXECDIR}/tactex)
 install(FILES ${CMAKE_SOURCE_DIR}/config/tactex_qos.xml ${CMAKE_SOURCE_DIR}/config/tactex_service.yaml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/config)
