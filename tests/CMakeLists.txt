@@ -36,6 +36,15 @@ add_test(NAME cmake_find_package_consumer
           -DWORK=${CMAKE_BINARY_DIR}/consumer_test -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run_consumer.cmake)
 set_tests_properties(cmake_find_package_consumer PROPERTIES TIMEOUT 300)
 
+# an install moved to another prefix runs from there alone: `ctest -L install`
+if(TARGET tactex)
+  add_test(NAME install.moved_prefix_runs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/moved_prefix_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+            ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  set_tests_properties(install.moved_prefix_runs PROPERTIES
+    LABELS install TIMEOUT 120 ENVIRONMENT TACTEX_DDS_LOCALHOST=1)
+endif()
+
 # urdfdom's own checker accepts the shipped model
 find_program(CHECK_URDF check_urdf REQUIRED)
 add_test(NAME check_urdf_shipped_model COMMAND ${CHECK_URDF} ${CMAKE_SOURCE_DIR}/models/tactex_hand.urdf)
