@@ -1,6 +1,6 @@
 // tactex: client CLI of the exploration service.
 //   tactex explore [--local [--backend NAME] [--backend-options YAML] | --domain N] (--scene NAME | --object KIND ...) [--steps N] [--params-file YAML] --out DIR
-//   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes
+//   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes | resources
 //   tactex params [--json] [--backend-params sim]
 #include <unistd.h>
 
@@ -21,6 +21,7 @@
 #include "tactex/dds/exploration_service.hpp"
 #include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/params.hpp"
+#include "tactex/hal/resources.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
 
@@ -485,6 +486,7 @@ int main(int argc, char** argv) {
   params_cmd->add_flag("--json", params_json, "as a JSON array of objects");
   params_cmd->add_option("--backend-params", backend_params, "the backend's options (--backend-options) instead")
       ->check(CLI::IsMember({"sim"}));
+  auto* resources = app.add_subcommand("resources", "where shipped files are looked up: kind and directory, in search order");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -517,6 +519,11 @@ int main(int argc, char** argv) {
         const auto s = tactex::scenes::LoadScene(name);
         std::cout << s.name << "  " << s.description << "\n";
       }
+      return 0;
+    }
+    if (*resources) {
+      for (const auto kind : hal::kResourceKinds)
+        for (const auto& dir : hal::ResourceSearchPath(kind)) std::cout << hal::ResourceKindName(kind) << "  " << dir << "\n";
       return 0;
     }
   } catch (const std::exception& e) {
