@@ -11,7 +11,7 @@ packages=(
   libpcl-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libsqlite3-dev libssl-dev openssl
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev strace
   python3 python3-matplotlib python3-numpy
 )
 

@@ -15,6 +15,8 @@ add_library(tactex_dds SHARED
   src/worker_pipe.cpp
   src/goal_store.cpp
   src/goal_dispatcher.cpp
+  src/goal_publisher.cpp
+  src/service_endpoints.cpp
   src/ownership.cpp
   src/exploration_service.cpp
   src/exploration_service_publish.cpp

@@ -144,7 +144,7 @@ class AddresseeFilterFactory final : public fdds::IContentFilterFactory {
     return ReturnCode_t::RETCODE_OK;
   }
   ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
-    delete filter;
+    delete static_cast<AddresseeFilter*>(filter);  // IContentFilter has no virtual destructor
     return ReturnCode_t::RETCODE_OK;
   }
 };

@@ -6,8 +6,7 @@ namespace tactex::dds {
 
 ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
     loader_(config_.plugin_paths),
-    goals_(detail::DispatchLimits::From(config_)),
-    result_reserve_(static_cast<std::size_t>(std::max(0, config_.result_warm_reserve_mb)) << 20) {
+    goals_(detail::DispatchLimits::From(config_)) {
   config_.Validate();
   if (config_.urdf_path.empty()) config_.urdf_path = DefaultUrdfFile();
   if (config_.qos_profile_file.empty()) config_.qos_profile_file = DefaultQosProfileFile();
@@ -50,39 +49,20 @@ void ExplorationService::Impl::ProbeBackend() {
 }
 
 void ExplorationService::Impl::CreateEndpoints() {
-  using detail::TopicName;
-  const std::string& s = config_.service_name;
-  part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file, "tactex-service-" + s,
-                                                [this](const detail::ParticipantId& p) {
-                                                  {
-                                                    std::lock_guard<std::mutex> lock(lost_mutex_);
-                                                    lost_participants_.push_back(p);
-                                                  }
-                                                  NotifyDispatcher();
-                                                },
-                                                config_.security_dir);
-  // the goal topics are keyless: one KEEP_LAST history per writer (depths in
-  // the QoS file), nothing registered or unregistered per goal
-  auto keyless = [](fdds::DataWriterQos& q) { detail::KeylessLimits(q.resource_limits(), q.history()); };
-  status_w_ = part_->Writer<msg::GoalStatusPubSubType>(TopicName(s, "status"), "status_writer", keyless);
-  result_w_ = part_->Writer<msg::ResultPubSubType>(TopicName(s, "result"), "result_writer", keyless);
-  progress_w_ = part_->Writer<msg::ProgressPubSubType>(TopicName(s, "progress"), "progress_writer", keyless);
-  cloud_w_ = part_->Writer<msg::CloudChunkPubSubType>(TopicName(s, "cloud"), "cloud_writer", keyless);
-  event_w_ = part_->Writer<msg::ReconfigurationEventPubSubType>(TopicName(s, "events"), "event_writer", keyless);
-  service_w_ = part_->Writer<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_writer");
-  listener_ = std::make_unique<detail::NotifyListener>([this](fdds::DataReader*) { NotifyDispatcher(); });
-  // pending goal requests of all clients
-  const int clients = 4 * (config_.max_retained_goals + config_.max_concurrent_goals + config_.max_queued_goals + 64);
-  goal_r_ = part_->Reader<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_reader", listener_.get(),
-                                                      [clients](fdds::DataReaderQos& q) {
-                                                        q.resource_limits().max_instances = clients;
-                                                        q.resource_limits().max_samples_per_instance = 1;
-                                                        q.resource_limits().max_samples = clients;
-                                                      });
-  command_r_ = part_->Reader<msg::GoalCommandPubSubType>(TopicName(s, "command"), "command_reader", listener_.get(),
-                                                         [](fdds::DataReaderQos& q) {
-                                                           detail::KeylessLimits(q.resource_limits(), q.history());
-                                                         });
+  endpoints_ = std::make_unique<detail::ServiceEndpoints>(
+      config_,
+      [this](const detail::ParticipantId& p) {
+        {
+          std::lock_guard<std::mutex> lock(lost_mutex_);
+          lost_participants_.push_back(p);
+        }
+        NotifyDispatcher();
+      },
+      [this] { NotifyDispatcher(); });
+  publisher_ = std::make_unique<detail::GoalPublisher>(
+      *endpoints_, instance_, config_.backend,
+      static_cast<std::size_t>(std::max(0, config_.result_warm_reserve_mb)) << 20,
+      [this](const std::string& what) { CountFailedWrite(what); });
 }
 
 void ExplorationService::Impl::Start() {
@@ -102,7 +82,7 @@ void ExplorationService::Impl::Start() {
   stop_dispatch_ = false;
   stop_publish_ = false;
   running_ = true;
-  publisher_ = std::thread([this] { PublishLoop(); });
+  publish_thread_ = std::thread([this] { PublishLoop(); });
   dispatcher_ = std::thread([this] { DispatchLoop(); });
   Announce();
   Log("instance " + instance_ + " serving on domain " + std::to_string(config_.domain_id) + " with backend '" + config_.backend +
@@ -125,22 +105,16 @@ void ExplorationService::Impl::Stop() {
     rec->worker_joined = true;
   }
   stop_publish_ = true;
-  NotifyPublisher();
-  if (publisher_.joinable()) publisher_.join();
-  // flush: give reliable readers the final statuses and results
-  const eprosima::fastrtps::Duration_t flush(3, 0);
-  status_w_->wait_for_acknowledgments(flush);
-  result_w_->wait_for_acknowledgments(flush);
-  msg::ServiceInfo info;
-  info.name(config_.service_name);
-  info.instance(instance_);
-  service_w_->dispose(&info, fdds::HANDLE_NIL);
-  service_w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  publisher_->Notify();
+  if (publish_thread_.joinable()) publish_thread_.join();
+  // give reliable readers the final statuses and results, withdraw the announcement
+  endpoints_->Close(config_.service_name, instance_);
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
-    stats_.malformed_samples = part_->malformed();
+    stats_.malformed_samples = endpoints_->part->malformed();
   }
-  part_.reset();
+  publisher_.reset();
+  endpoints_.reset();
   Log("stopped");
 }
 
@@ -150,24 +124,6 @@ void ExplorationService::Impl::NotifyDispatcher() {
     dispatch_pending_ = true;
   }
   dispatch_cv_.notify_one();
-}
-
-// any thread (the control loops): never blocks beyond a short mutex hand-off
-void ExplorationService::Impl::NotifyPublisher() {
-  publish_flag_.store(true);  // seq_cst: pairs with publisher_sleeping_ below
-  if (publisher_sleeping_.load()) {
-    { std::lock_guard<std::mutex> lock(publish_mutex_); }
-    publish_cv_.notify_one();
-  }
-}
-
-void ExplorationService::Impl::WaitForPublishWork() {
-  if (publish_flag_.exchange(false)) return;
-  std::unique_lock<std::mutex> lock(publish_mutex_);
-  publisher_sleeping_.store(true);
-  publish_cv_.wait_for(lock, kPublishPeriod, [this] { return publish_flag_.load(); });
-  publisher_sleeping_.store(false);
-  publish_flag_.store(false);
 }
 
 void ExplorationService::Impl::DispatchLoop() {
@@ -193,7 +149,7 @@ void ExplorationService::Impl::DispatchLoop() {
     }
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
-      stats_.malformed_samples = part_->malformed();
+      stats_.malformed_samples = endpoints_->part->malformed();
     }
   }
 }
@@ -202,7 +158,7 @@ void ExplorationService::Impl::TakeGoals() {
   msg::GoalRequest m;
   fdds::SampleInfo info;
   while (true) {
-    const auto rc = goal_r_->take_next_sample(&m, &info);
+    const auto rc = endpoints_->goal->take_next_sample(&m, &info);
     if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
     if (rc != detail::ReturnCode_t::RETCODE_OK) continue;  // dropped by the wrapped deserializer
     if (!info.valid_data) continue;
@@ -243,8 +199,8 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     ++stats_.ignored_samples;
     return;
   }
-  if (part_->secure()) {  // the client id is the sender's certificate CN, not a claim
-    const std::string cn = part_->CommonNameOf(from);
+  if (endpoints_->part->secure()) {  // the client id is the sender's certificate CN, not a claim
+    const std::string cn = endpoints_->part->CommonNameOf(from);
     if (cn != client) {
       reject(ReasonCode::kInvalidField, "client_id '" + client_shown + "' is not the CN " +
                                             (cn.empty() ? std::string("(unknown)") : "'" + cn + "'") +
@@ -268,7 +224,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     auto rec = std::make_shared<GoalRecord>();
     rec->id = m.goal_id();
     rec->client_id = client;
-    PublishStatus(rec, GoalState::kRejected, why->code, why->message);
+    publisher_->Status(rec, GoalState::kRejected, why->code, why->message);
     goals_.AddEnded(rec, true, Clock::now());
     Log("goal " + ToString(m.goal_id()) + " from " + client_shown + " REJECTED (" + ReasonCodeName(why->code) +
         "): " + why->message);
@@ -306,7 +262,7 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
   }
   const bool start = a.kind == Kind::kStart;
   // ACCEPTED is written before the worker exists: nothing can overtake it
-  PublishStatus(rec, GoalState::kAccepted, ReasonCode::kNone, start ? "starting" : "queued", a.queue_position);
+  publisher_->Status(rec, GoalState::kAccepted, ReasonCode::kNone, start ? "starting" : "queued", a.queue_position);
   Log("goal " + ToString(rec->id) + " from " + rec->client_id + " ACCEPTED" +
       (rec->scene_name.empty() ? "" : " (scene " + rec->scene_name + ")") + ", budget " + std::to_string(budget) +
       " steps" + (start ? "" : ", queued"));
@@ -319,7 +275,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   auto write_progress = [this, id = rec->id, client = rec->client_id](const exploration::ProgressSample& p,
                                                                      std::uint64_t stamp) {
     msg::Progress m = detail::ToIdl(id, client, p, stamp);
-    return progress_w_->write(&m);
+    return endpoints_->progress->write(&m);
   };
   rec->box = std::make_shared<detail::GoalOutbox>();
   if (rec->request) {
@@ -332,7 +288,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
     env.write_progress = write_progress;
     env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
     rec->worker = std::make_unique<detail::GoalProcess>(std::move(*rec->request), rec->scene_name, std::move(env),
-                                                        rec->box, [this] { NotifyPublisher(); });
+                                                        rec->box, [this] { publisher_->Notify(); });
     rec->request.reset();
     rec->goal.reset();
     goals_.Started(rec);
@@ -349,7 +305,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
   env.write_progress = write_progress;
   rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
-                                                      [this] { NotifyPublisher(); });
+                                                      [this] { publisher_->Notify(); });
   rec->goal.reset();
   goals_.Started(rec);
   rec->thread = std::thread([w = rec->worker.get()] { w->Run(); });
@@ -398,7 +354,7 @@ void ExplorationService::Impl::Announce() {
   d.running = load.running;
   d.queued = load.queued;
   msg::ServiceInfo info = detail::ToIdl(d);
-  service_w_->write(&info);
+  endpoints_->service->write(&info);
 }
 
 

@@ -9,7 +9,7 @@ void ExplorationService::Impl::TakeCommands() {
   msg::GoalCommand m;
   fdds::SampleInfo info;
   while (true) {
-    const auto rc = command_r_->take_next_sample(&m, &info);
+    const auto rc = endpoints_->command->take_next_sample(&m, &info);
     if (rc == detail::ReturnCode_t::RETCODE_NO_DATA) break;
     if (rc != detail::ReturnCode_t::RETCODE_OK || !info.valid_data) continue;
     const std::string inst = m.instance().to_string();
@@ -48,7 +48,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
     st.code = ReasonCode::kUnknownGoal;
     st.message = "goal_id " + ToString(id) + " is not a goal of instance " + instance_ + " of service '" +
                  config_.service_name + "'";
-    PublishReply(st, from, m.request_id());
+    publisher_->Reply(st, from, m.request_id());
     Log("command " + std::to_string(m.kind()) + " on unknown goal " + ToString(id) + " REJECTED (unknown_goal)");
     return;
   }
@@ -60,7 +60,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
       st.state = GoalState::kRejected;
       st.code = ReasonCode::kNotOwner;
       st.message = "cancel: only the client that sent goal " + ToString(id) + " can cancel it (its cancel token)";
-      PublishReply(st, from, m.request_id());
+      publisher_->Reply(st, from, m.request_id());
       Log("cancel of goal " + ToString(id) + " by " + from + " REJECTED (not_owner)");
       return;
     }
@@ -69,14 +69,14 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
   // with security, a result goes to its owner's certificate only, whether the
   // goal has ended or not (states stay open to status queries)
   const std::string owner = rec ? rec->client_id : row->status.client_id;
-  if (kind == CommandKind::kFetch && part_->secure() && part_->CommonNameOf(writer) != owner) {
+  if (kind == CommandKind::kFetch && endpoints_->part->secure() && endpoints_->part->CommonNameOf(writer) != owner) {
     GoalStatusInfo st;
     st.id = id;
     st.owner = owner;
     st.state = GoalState::kRejected;
     st.code = ReasonCode::kNotOwner;
     st.message = "fetch: with DDS Security on, only the client that sent goal " + ToString(id) + " can fetch it";
-    PublishReply(st, from, m.request_id());
+    publisher_->Reply(st, from, m.request_id());
     return;
   }
   if (kind == CommandKind::kFetch && row) {
@@ -85,13 +85,12 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
   }
   GoalStatusInfo st;
   if (rec) {
-    std::lock_guard<std::mutex> lock(status_mutex_);
-    st = rec->status;
+    st = publisher_->LastStatus(rec);
   } else {
     st = row->status;
   }
   st.id = id;
-  PublishReply(st, from, m.request_id());
+  publisher_->Reply(st, from, m.request_id());
 }
 
 // a client's participant left the domain: its unfinished goals end (policy cancel)
@@ -118,7 +117,7 @@ void ExplorationService::Impl::CancelRecord(const RecordPtr& rec, bool) {
     return;
   }
   if (!rec->worker || rec->ended) return;
-  PublishStatus(rec, GoalState::kCanceling, ReasonCode::kNone, "cancel requested");
+  publisher_->Status(rec, GoalState::kCanceling, ReasonCode::kNone, "cancel requested");
   rec->worker->Cancel();
   Log("goal " + ToString(rec->id) + " CANCELING");
 }

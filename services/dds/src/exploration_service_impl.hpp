@@ -1,11 +1,12 @@
 #pragma once
-// Private: the goal server's endpoints and threads (ExplorationService::Impl)
-// around its book of goals (GoalDispatcher: admission, queue, cancel reach,
-// retention, plain C++): dispatcher thread (takes and validates requests,
-// starts goal runners; exploration_service.cpp; commands, cancels and lost
-// clients: exploration_service_commands.cpp), publisher thread (drains the
-// goal outboxes into the writers, ends goals, the state store;
-// exploration_service_publish.cpp), one runner thread per running goal.
+// Private: the goal server (ExplorationService::Impl): its DDS endpoints
+// (ServiceEndpoints), its book of goals (GoalDispatcher: admission, queue,
+// cancel reach, retention, plain C++) and what it writes (GoalPublisher), run
+// by a dispatcher thread (takes and validates requests, starts goal runners;
+// exploration_service.cpp; commands, cancels and lost clients:
+// exploration_service_commands.cpp), a publisher thread (drains the goal
+// outboxes, ends goals, the state store; exploration_service_publish.cpp) and
+// one runner thread per running goal.
 #include "tactex/dds/exploration_service.hpp"
 
 #include <unistd.h>
@@ -19,7 +20,9 @@
 #include <thread>
 
 #include "dds_participant.hpp"
+#include "service_endpoints.hpp"
 #include "goal_dispatcher.hpp"
+#include "goal_publisher.hpp"
 #include "goal_process.hpp"
 #include "goal_store.hpp"
 #include "ownership.hpp"
@@ -68,30 +71,20 @@ class ExplorationService::Impl {
   void ReapAndStart();
   void SweepRetention();
   void Announce();
-  // publisher
+  // publisher thread
   void PublishLoop();
+  /// rec's outbox out; true when its result went out and the goal ended
   bool Drain(const RecordPtr& rec);
-  void PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg, int queue_pos = -1);
   void PublishReject(const GoalId& id, const std::string& client, ReasonCode code, const std::string& msg);
-  /// the answer to a command, addressed to its sender: `st` as this instance
-  /// knows the goal (reply set, addressee replaced)
-  void PublishReply(GoalStatusInfo st, const std::string& to, std::uint32_t request_id);
   void EndWithoutRun(const RecordPtr& rec, GoalState s, ReasonCode code, const std::string& msg);
-  /// the result sample's CDR when a state store keeps it, else empty
-  std::string WriteResult(const RecordPtr& rec, const GoalResult& r);
-  void NotifyPublisher();
-  void WaitForPublishWork();
   void NotifyDispatcher();
   void CountFailedWrite(const std::string& what);
 
   std::shared_ptr<const hal::HandDescription> hand_;
   hal::PluginLoader loader_;
   detail::GoalLimits limits_;
-  std::unique_ptr<detail::Participant> part_;
-  fdds::DataWriter *status_w_ = nullptr, *progress_w_ = nullptr, *cloud_w_ = nullptr, *event_w_ = nullptr,
-                   *result_w_ = nullptr, *service_w_ = nullptr;
-  fdds::DataReader *goal_r_ = nullptr, *command_r_ = nullptr;
-  std::unique_ptr<detail::NotifyListener> listener_;
+  std::unique_ptr<detail::ServiceEndpoints> endpoints_;
+  std::unique_ptr<detail::GoalPublisher> publisher_;  // over endpoints_
 
   detail::GoalDispatcher goals_;
   std::mutex dispatch_mutex_;  // dispatch_pending_
@@ -102,25 +95,8 @@ class ExplorationService::Impl {
   std::mutex lost_mutex_;  // participants that left, for the dispatcher
   std::vector<detail::ParticipantId> lost_participants_;
 
-  // Publisher wake-up. The control loop sets publish_flag_ and pays for a
-  // condition-variable notify only while the publisher sleeps. Progress does
-  // not go through here (the loop writes it); contacts are batched into
-  // chunks for up to kPublishPeriod; events, the start and the end notify.
-  static constexpr std::chrono::milliseconds kPublishPeriod{10};
-  std::mutex publish_mutex_;
-  std::condition_variable publish_cv_;
-  std::atomic<bool> publish_flag_{false};
-  std::atomic<bool> publisher_sleeping_{false};
   std::atomic<bool> stop_publish_{false};
-  std::thread publisher_;
-
-  std::mutex status_mutex_;  // status writes are ordered per goal
-  msg::Result result_sample_;  // reused: the full cloud is large
-  std::mutex result_sample_mutex_;
-  // resident heap for the next result's payload, refilled by the publisher
-  // thread (where write() allocates it) after each result
-  detail::WarmHeapReserve result_reserve_;
-  std::atomic<std::size_t> last_result_bytes_{0};
+  std::thread publish_thread_;
   std::string host_;
   std::unique_ptr<detail::GoalStore> store_;  // state_dir; guarded by store_mutex_
   std::mutex store_mutex_;

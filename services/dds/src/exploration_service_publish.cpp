@@ -4,41 +4,6 @@
 
 namespace tactex::dds {
 
-void ExplorationService::Impl::PublishStatus(const RecordPtr& rec, GoalState s, ReasonCode code,
-                                             const std::string& text, int queue_pos) {
-  std::lock_guard<std::mutex> lock(status_mutex_);
-  GoalStatusInfo& st = rec->status;
-  // never after an end state, never backwards (ACCEPTED < EXECUTING < CANCELING)
-  if (st.revision > 0 && IsTerminal(st.state)) return;
-  if (st.revision > 0 && !IsTerminal(s) && static_cast<int>(s) <= static_cast<int>(st.state)) return;
-  st.id = rec->id;
-  st.client_id = rec->client_id;
-  st.owner = rec->client_id;
-  st.instance = instance_;
-  st.reply = false;
-  st.request_id = 0;
-  st.state = s;
-  st.code = code;
-  st.message = text;
-  st.queue_position = queue_pos;
-  st.backend = config_.backend;
-  ++st.revision;
-  msg::GoalStatus m = detail::ToIdl(st);
-  if (!status_w_->write(&m)) CountFailedWrite("status of goal " + ToString(rec->id));
-}
-
-void ExplorationService::Impl::PublishReply(GoalStatusInfo st, const std::string& to, std::uint32_t request_id) {
-  st.request_id = request_id;
-  if (st.owner.empty() && !st.reply) st.owner = st.client_id;
-  st.client_id = to;
-  st.instance = instance_;
-  st.reply = true;
-  if (st.backend.empty()) st.backend = config_.backend;
-  std::lock_guard<std::mutex> lock(status_mutex_);
-  msg::GoalStatus m = detail::ToIdl(st);
-  if (!status_w_->write(&m)) CountFailedWrite("reply about goal " + ToString(st.id));
-}
-
 void ExplorationService::Impl::CountFailedWrite(const std::string& what) {
   Log("DataWriter refused the " + what);
   std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -50,7 +15,7 @@ void ExplorationService::Impl::PublishReject(const GoalId& id, const std::string
   auto rec = std::make_shared<GoalRecord>();
   rec->id = id;
   rec->client_id = client;
-  PublishStatus(rec, GoalState::kRejected, code, text);
+  publisher_->Status(rec, GoalState::kRejected, code, text);
   goals_.AddEnded(rec, false, Clock::now());
 }
 
@@ -64,24 +29,15 @@ void ExplorationService::Impl::EndWithoutRun(const RecordPtr& rec, GoalState s, 
   r.backend = config_.backend;
   r.scene_name = rec->scene_name;
   r.termination = exploration::TerminationReason::kCanceled;
-  const std::string cdr = WriteResult(rec, r);
+  const std::string cdr = publisher_->Result(rec, r);
   StoreEnded(rec, r, cdr);
   // ended before its end state goes out: whoever saw the end and asks finds it ended
   rec->result_published = true;
   goals_.MarkEnded(rec, Clock::now());
-  PublishStatus(rec, s, code, text);
+  publisher_->Status(rec, s, code, text);
   std::lock_guard<std::mutex> lock(stats_mutex_);
   if (s == GoalState::kCanceled) ++stats_.goals_canceled;
   else ++stats_.goals_aborted;
-}
-
-std::string ExplorationService::Impl::WriteResult(const RecordPtr& rec, const GoalResult& r) {
-  std::lock_guard<std::mutex> lock(result_sample_mutex_);  // dispatcher and publisher share result_sample_
-  detail::ToIdl(r, rec->client_id, &result_sample_);
-  result_sample_.instance(instance_);
-  if (!result_w_->write(&result_sample_)) CountFailedWrite("result of goal " + ToString(rec->id));
-  last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
-  return detail::EncodeResult(result_sample_);
 }
 
 void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult& r, const std::string& result_cdr) {
@@ -108,22 +64,12 @@ std::optional<detail::GoalStore::Row> ExplorationService::Impl::FindStored(const
 // was running when the service died) and final status, addressed to `to`
 void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, const std::string& to, bool reply,
                                            std::uint32_t request_id) {
-  msg::Result stored;
-  if (!row.result_cdr.empty() && detail::Decode(row.result_cdr, &stored)) {
-    std::lock_guard<std::mutex> lock(result_sample_mutex_);
-    result_sample_ = std::move(stored);
-    result_sample_.client_id(to);
-    result_sample_.instance(instance_);
-    result_sample_.state(static_cast<std::uint8_t>(row.status.state));  // a checkpoint's: the stored end wins
-    result_sample_.code(static_cast<std::uint8_t>(row.status.code));
-    result_sample_.message(row.status.message.substr(0, 255));
-    if (!result_w_->write(&result_sample_)) CountFailedWrite("stored result of goal " + ToString(row.status.id));
-  }
+  publisher_->StoredResult(row.result_cdr, row.status, to);
   GoalStatusInfo st = row.status;
   st.owner = row.status.client_id;
   st.backend = config_.backend;
   if (reply) {
-    PublishReply(st, to, request_id);
+    publisher_->Reply(st, to, request_id);
     return;
   }
   // the owner sent the goal again: the stored end is its answer. A goal
@@ -134,7 +80,7 @@ void ExplorationService::Impl::ServeStored(const detail::GoalStore::Row& row, co
   rec->client_id = row.status.client_id;
   rec->status.revision = 1000;
   rec->status.state = GoalState::kAccepted;
-  PublishStatus(rec, row.status.state, row.status.code, row.status.message);
+  publisher_->Status(rec, row.status.state, row.status.code, row.status.message);
   rec->result_published = true;
   goals_.AddEnded(rec, true, Clock::now());
 }
@@ -183,9 +129,9 @@ void ExplorationService::Impl::Checkpoint(const RecordPtr& rec, bool force) {
 }
 
 void ExplorationService::Impl::PublishLoop() {
-  result_reserve_.Refill();
+  publisher_->RefillReserve();
   while (true) {
-    WaitForPublishWork();
+    publisher_->Wait();
     const bool stop = stop_publish_.load();
     bool any_finished = false;
     for (auto& rec : goals_.Active()) any_finished |= Drain(rec);
@@ -193,7 +139,7 @@ void ExplorationService::Impl::PublishLoop() {
     if (any_finished) {
       NotifyDispatcher();
       // after the results and end states went out: ready for the next result
-      result_reserve_.Refill(last_result_bytes_.load());
+      publisher_->RefillReserve();
     }
     if (stop && none_left) break;
   }
@@ -201,65 +147,29 @@ void ExplorationService::Impl::PublishLoop() {
 
 // drains one goal's outbox into the writers; true when its result went out
 bool ExplorationService::Impl::Drain(const RecordPtr& rec) {
-  detail::GoalOutbox& box = *rec->box;
-  bool executing = false, done = false;
-  std::vector<exploration::ContactPoint> cloud;
-  std::deque<exploration::ReconfigurationEvent> events;
-  GoalResult result;
-  {
-    std::lock_guard<std::mutex> lock(box.mutex);
-    executing = box.executing && !rec->executing_published;
-    cloud.swap(box.cloud);
-    events.swap(box.events);
-    if (box.done) {
-      done = true;
-      result = std::move(box.result);
-    }
-  }
-  if (executing) {
-    rec->executing_published = true;
-    PublishStatus(rec, GoalState::kExecuting, ReasonCode::kNone, "exploring");
-  }
-  constexpr std::size_t kChunk = 4096;
-  for (std::size_t i = 0; i < cloud.size(); i += kChunk) {
-    msg::CloudChunk c;
-    c.goal_id(rec->id);
-    c.client_id(rec->client_id);
-    c.seq(rec->cloud_seq++);
-    c.first_index(rec->cloud_index);
-    const std::size_t n = std::min(kChunk, cloud.size() - i);
-    c.points().reserve(n);
-    for (std::size_t j = i; j < i + n; ++j) c.points().push_back(detail::ToIdl(cloud[j]));
-    rec->cloud_index += static_cast<std::uint32_t>(n);
-    cloud_w_->write(&c);
-  }
-  for (const auto& e : events) {
-    msg::ReconfigurationEvent m = detail::ToIdl(rec->id, rec->client_id, rec->event_seq++, e);
-    event_w_->write(&m);
-  }
-  if (store_->durable() && !done) {  // what a kill -9 of the service leaves of this goal
-    rec->contacts.insert(rec->contacts.end(), cloud.begin(), cloud.end());
-    rec->events.insert(rec->events.end(), events.begin(), events.end());
+  detail::GoalPublisher::Drained d = publisher_->Drain(rec);
+  if (store_->durable() && !d.done) {  // what a kill -9 of the service leaves of this goal
+    rec->contacts.insert(rec->contacts.end(), d.cloud.begin(), d.cloud.end());
+    rec->events.insert(rec->events.end(), d.events.begin(), d.events.end());
     Checkpoint(rec, false);
   }
-  if (!done) return false;
+  if (!d.done) return false;
+  GoalResult& result = d.result;
   rec->contacts = {};
   rec->events = {};
-  {
-    // the slot is free before the end state goes out: a client that saw its
-    // goal end and sends the next one finds room (the thread is joined later)
-    goals_.FreeSlot();
-  }
+  // the slot is free before the end state goes out: a client that saw its
+  // goal end and sends the next one finds room (the thread is joined later)
+  goals_.FreeSlot();
   NotifyDispatcher();
   result.cloud_chunks = rec->cloud_seq;
   // the result goes out before the end state, so a client seeing the end finds it
-  const std::string cdr = WriteResult(rec, result);
+  const std::string cdr = publisher_->Result(rec, result);
   StoreEnded(rec, result, cdr);
   // ended before its end state goes out: a fetch or cancel from a client that
   // saw the end finds the stored answer, never the running goal
   rec->result_published = true;
   goals_.MarkEnded(rec, Clock::now());
-  PublishStatus(rec, result.state, result.code, result.message);
+  publisher_->Status(rec, result.state, result.code, result.message);
   Log("goal " + ToString(rec->id) + " " + GoalStateName(result.state) + ": " + result.message + ", " +
       std::to_string(result.steps) + " steps, " + std::to_string(result.contacts) + " contacts, " +
       std::to_string(result.cloud_chunks) + " chunks, " + std::to_string(result.wall_time_s) + " s");

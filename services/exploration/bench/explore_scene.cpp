@@ -39,6 +39,7 @@
 #include "tactex/exploration/object_estimate.hpp"
 #include "tactex/exploration/param_overrides.hpp"
 #include "tactex/hal/object_spec.hpp"
+#include "tactex/hal/resources.hpp"
 #include "tactex/scenes/scene.hpp"
 
 using namespace tactex;
@@ -271,7 +272,7 @@ int main(int argc, char** argv) {
     // (so a sweep runs the same field as `tactex explore`)
     spec.estimate = scene.object.kind == hal::ObjectSpec::Kind::kMesh ? exploration::EstimateFromMeshFile(scene.object)
                                                                       : exploration::EstimateFromObject(scene.object);
-    spec.hand = hal::HandDescription::FromUrdfFile(std::string(TACTEX_SOURCE_DIR) + "/models/tactex_hand.urdf");
+    spec.hand = hal::HandDescription::FromUrdfFile(hal::FindResource(hal::ResourceKind::kModel, "tactex_hand.urdf"));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tactex_explore_scene: %s\n"
                  "usage: %s SCENE [STEPS] [BACKEND] [OUT.pcd] [--steps N] [--backend NAME] [--pcd FILE]\n"
