@@ -97,6 +97,7 @@ struct Recorder {
   std::map<GoalId, std::vector<std::uint32_t>> chunks;
   std::map<GoalId, std::vector<exploration::ContactPoint>> points;
   std::map<GoalId, std::vector<exploration::ReconfigurationEvent::Kind>> events;
+  std::map<GoalId, std::vector<exploration::ReconfigurationEvent>> event_samples;  ///< with their fields
   std::map<GoalId, int> progress;
   std::map<GoalId, int> last_progress_step;
   ClientCallbacks Callbacks() {
@@ -118,6 +119,7 @@ struct Recorder {
     cb.on_event = [this](const GoalId& id, const exploration::ReconfigurationEvent& e) {
       std::lock_guard<std::mutex> l(m);
       events[id].push_back(e.kind);
+      event_samples[id].push_back(e);
     };
     return cb;
   }

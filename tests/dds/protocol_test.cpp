@@ -18,6 +18,7 @@ struct RunLog {
   std::vector<GoalState> states;
   std::vector<std::uint32_t> chunks;
   std::vector<exploration::ReconfigurationEvent::Kind> events;
+  std::vector<exploration::ReconfigurationEvent> event_samples;
   int progress = 0;
   GoalResult result;
 };
@@ -48,6 +49,7 @@ RunLog RunGoal(const std::string& backend, const GoalSpec& goal) {
   run.states = rec.states[id];
   run.chunks = rec.chunks[id];
   run.events = rec.events[id];
+  run.event_samples = rec.event_samples[id];
   run.progress = rec.progress[id];
   return run;
 }
@@ -86,6 +88,51 @@ TEST(BackendSwap, SameProtocolForOdeAndStub) {
     EXPECT_LT(MaxSurfaceDistance(*goal.object, r->result.cloud), 0.01);
   }
   EXPECT_TRUE(sim.result.has_quality);
+}
+
+// Forced deadlocks (every speed below the thresholds; nothing consumed, so
+// the stall escalates): a small reconfiguration at step 39, its end at 114, a
+// large one at 134 and its end at 184 on both backends. Every event reaches
+// the client live, in order, with the fields the result keeps of it.
+TEST(BackendSwap, ReconfigurationEventsReachTheClientInOrderWithTheirFields) {
+  GoalSpec goal = SphereGoal(200);
+  goal.params = {{"field.d_min", 1e-6},           {"field.refine_after_stall_steps", 0},
+                 {"deadlock.warmup_steps", 40},    {"deadlock.nu_tcp_min", 10},
+                 {"deadlock.nu_tcp_max", 20},      {"deadlock.nu_rcp_min", 10},
+                 {"deadlock.nu_rcp2_min", 1e-9},   {"deadlock.refractory_steps", 20},
+                 {"deadlock.stall_steps", 100},    {"deadlock.stall_min_clusters", 100000}};
+  using K = exploration::ReconfigurationEvent::Kind;
+  for (const std::string backend : {"sim", "stub"}) {
+    SCOPED_TRACE(backend);
+    const RunLog r = RunGoal(backend, goal);
+    ASSERT_EQ(r.result.state, GoalState::kSucceeded) << r.result.message;
+    EXPECT_EQ(r.result.reconfigurations_small, 1);
+    EXPECT_EQ(r.result.reconfigurations_large, 1);
+    const std::vector<K> kinds{K::kSmallStart, K::kSmallEnd, K::kLargeStart, K::kLargeEnd};
+    EXPECT_EQ(r.events, kinds);
+    ASSERT_EQ(r.event_samples.size(), r.result.events.size());
+    int last_step = -1;
+    for (std::size_t i = 0; i < r.event_samples.size(); ++i) {
+      const auto& live = r.event_samples[i];
+      const auto& kept = r.result.events[i];
+      EXPECT_EQ(live.kind, kept.kind) << "event " << i;
+      EXPECT_EQ(live.step, kept.step) << "event " << i;
+      EXPECT_EQ(live.time_s, kept.time_s) << "event " << i;
+      EXPECT_EQ(live.nu_tcp, kept.nu_tcp) << "event " << i;
+      EXPECT_EQ(live.nu_rcp, kept.nu_rcp) << "event " << i;
+      EXPECT_GT(live.step, last_step) << "in step order";
+      last_step = live.step;
+      EXPECT_GT(live.time_s, 0.0);
+      // a start is called by speeds below their thresholds (all forced below)
+      if (live.kind == K::kSmallStart || live.kind == K::kLargeStart) {
+        EXPECT_LT(live.nu_tcp, 10.0);
+        EXPECT_LT(live.nu_rcp, 10.0);
+      }
+    }
+    ASSERT_EQ(r.event_samples.size(), 4u);
+    EXPECT_EQ(r.event_samples[0].step, 39);
+    EXPECT_EQ(r.event_samples[2].step, 134);
+  }
 }
 
 TEST(Protocol, CancelMidRunEndsCanceledWithPartialCloud) {
