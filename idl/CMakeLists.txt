@@ -27,3 +27,6 @@ add_library(tactex::idl ALIAS tactex_idl)
 target_include_directories(tactex_idl SYSTEM PUBLIC $<BUILD_INTERFACE:${TACTEX_IDL_OUT}>)
 target_compile_options(tactex_idl PRIVATE -w)
 target_link_libraries(tactex_idl PUBLIC fastrtps fastcdr)
+
+# the wire types for clients of other programs and vendors (docs/PROTOCOL.md)
+install(FILES ${TACTEX_IDL} DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/idl)

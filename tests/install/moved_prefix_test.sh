@@ -2,7 +2,8 @@
 # An install that is moved after installing runs from its new prefix alone:
 #   moved_prefix_test.sh BUILD_DIR SOURCE_DIR SOVERSION
 # installs BUILD_DIR into a scratch prefix, moves the prefix, then checks
-# RUNPATHs ($ORIGIN) and SONAMEs, that `tactex scenes` lists the shipped
+# RUNPATHs ($ORIGIN) and SONAMEs, that the wire protocol (IDL, QoS,
+# PROTOCOL.md) is installed, that `tactex scenes` lists the shipped
 # scenes and `tactex resources` names only the new prefix, and that a short
 # stub exploration runs (plugins, goal worker, config, QoS, model found),
 # under strace when there is one, with no file call into the build or source tree.
@@ -53,6 +54,10 @@ scenes=$("$p/bin/tactex" scenes | awk '{print $1}' | sort)
 shipped=$(ls "$src/models/scenes" | sed -n 's/\.yaml$//p' | sort)
 [[ "$scenes" == "$shipped" ]] || fail "tactex scenes listed:\n$scenes\nshipped:\n$shipped"
 [[ -f $p/share/tactex/scripts/make_security.sh && -f $p/share/doc/tactex/ARCHITECTURE.md ]] || fail "scripts or docs not installed"
+# the wire protocol: the IDL and QoS a third-party client builds from, and their description
+cmp -s "$p/share/tactex/idl/tactex_msgs.idl" "$src/idl/tactex_msgs.idl" || fail "share/tactex/idl/tactex_msgs.idl not installed"
+cmp -s "$p/share/tactex/config/tactex_qos.xml" "$src/config/tactex_qos.xml" || fail "share/tactex/config/tactex_qos.xml not installed"
+[[ -f $p/share/doc/tactex/PROTOCOL.md ]] || fail "share/doc/tactex/PROTOCOL.md not installed"
 "$p/bin/tactex" resources > "$tmp/resources.txt"
 cat "$tmp/resources.txt"
 [[ $(wc -l < "$tmp/resources.txt") -ge 5 ]] || fail "tactex resources printed too little"
