@@ -45,6 +45,11 @@ if(TARGET tactex)
     LABELS install TIMEOUT 120 ENVIRONMENT TACTEX_DDS_LOCALHOST=1)
 endif()
 
+# docs/PROTOCOL.md agrees with the QoS file, the IDL and the code's topics and codes
+add_test(NAME docs.protocol_matches_the_code
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/protocol_doc_test.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.protocol_matches_the_code PROPERTIES LABELS docs TIMEOUT 60)
+
 # urdfdom's own checker accepts the shipped model
 find_program(CHECK_URDF check_urdf REQUIRED)
 add_test(NAME check_urdf_shipped_model COMMAND ${CHECK_URDF} ${CMAKE_SOURCE_DIR}/models/tactex_hand.urdf)
