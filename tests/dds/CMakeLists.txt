@@ -7,6 +7,11 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
     SOURCES robustness_test.cpp
     LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 600)
   target_include_directories(tactex_dds_robustness_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
+  # what a peer writing XCDR2 gets (docs/PROTOCOL.md, data representation)
+  tactex_add_test(tactex_dds_representation_test
+    SOURCES representation_test.cpp
+    LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 300)
+  target_include_directories(tactex_dds_representation_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
   tactex_add_test(tactex_dds_unit_test
     SOURCES conversion_test.cpp dispatcher_test.cpp
     LIBS tactex::dds tactex::idl)
@@ -34,8 +39,9 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
             tactex_dds_security_test)
     add_dependencies(${t} tactex-server tactex)
   endforeach()
-  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_reliability_test
-            tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test tactex_dds_security_test)
+  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_representation_test
+            tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test
+            tactex_dds_security_test)
     foreach(p tactex_backend_stub tactex_backend_sim tactex-goal-worker)
       if(TARGET ${p})
         add_dependencies(${t} ${p})

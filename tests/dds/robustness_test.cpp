@@ -9,6 +9,7 @@
 
 #include "dds_participant.hpp"
 #include "dds_test_util.hpp"
+#include "peer_writer.hpp"
 
 namespace tactex::dds::test {
 namespace {
@@ -158,14 +159,7 @@ TEST(Robustness, MalformedSampleIsDroppedAndCountedReaderSurvives) {
   ExplorationService service(cfg);
   service.Start();
   detail::Participant raw(cfg.domain_id, DefaultQosProfileFile(), "raw");
-  fdds::TypeSupport ts(new RawGoalType());
-  ts.register_type(raw.get());
-  fdds::Topic* topic = raw.get()->create_topic(detail::TopicName(cfg.service_name, "goal"), ts.get_type_name(),
-                                               fdds::TOPIC_QOS_DEFAULT);
-  fdds::Publisher* pub = raw.get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  fdds::DataWriterQos qos;
-  pub->get_datawriter_qos_from_profile("goal_writer", qos);
-  fdds::DataWriter* w = pub->create_datawriter(topic, qos);
+  fdds::DataWriter* w = PeerWriter(raw, new RawGoalType(), detail::TopicName(cfg.service_name, "goal"), "goal_writer");
   ASSERT_NE(w, nullptr);
   ASSERT_TRUE(Eventually([&] { return detail::MatchedReaders(w) > 0; }));
   // CDR LE: goal id, service string, client string, then has_estimate = 2
