@@ -176,8 +176,8 @@ void ExplorationService::Impl::HandleGoal(const msg::GoalRequest& m, const detai
     ++stats_.ignored_samples;
     return;
   }
-  // answers carry the client id as sent, valid or not: the status topic's key
-  // is (goal id, client id), and the sender looks for its own
+  // answers carry the client id as sent, valid or not: it is their addressee
+  // (the clients' content filter), and the sender looks for its own
   const std::string client = m.client_id().to_string();
   const std::string client_shown = detail::PrintableId(client, false) ? client : std::string("(invalid client id)");
   auto reject = [&](ReasonCode code, const std::string& why) {
