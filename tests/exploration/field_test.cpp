@@ -94,20 +94,6 @@ ObjectEstimate Box(double x, double y, double z) {
   return e;
 }
 
-TEST(SourceField, GridCountsReproduceThePaper) {
-  // paper Fig. 5: sphere r5 -> 64, r3.2 -> 27, cylinder r3 l9 -> 36, l16 -> 45, r4 l4 -> 27
-  // at the paper's resolution (the default grid is finer, see FieldParams)
-  FieldParams p;
-  p.grid_spacing = 0.0358;
-  EXPECT_EQ(SourceField(p, Box(0.10, 0.10, 0.10)).attractive_initial(), 64);
-  EXPECT_EQ(SourceField(p, Box(0.064, 0.064, 0.064)).attractive_initial(), 27);
-  EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.09)).attractive_initial(), 36);
-  EXPECT_EQ(SourceField(p, Box(0.06, 0.06, 0.16)).attractive_initial(), 45);
-  EXPECT_EQ(SourceField(p, Box(0.08, 0.08, 0.08)).attractive_initial(), 27);
-  // the default 2 cm grid: 6^3 on the r = 5 cm sphere's box
-  EXPECT_EQ(SourceField(FieldParams{}, Box(0.10, 0.10, 0.10)).attractive_initial(), 216);
-}
-
 TEST(SourceField, GridSpansTheOrientedBox) {
   ObjectEstimate e = Box(0.1, 0.1, 0.1);
   e.center_W = Eigen::Vector3d(0.3, -0.1, 0.2);

@@ -1,6 +1,7 @@
 #include "tactex/exploration/control_core.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "tactex/exploration/palm_orientation.hpp"
 #include "tactex/exploration/velocity_decomposition.hpp"
@@ -18,6 +19,10 @@ Eigen::Vector3d ControlCore::Gradient(const Eigen::Vector3d& p,
   if (params_.velocity.analytic_gradient) return AnalyticGradient(p, groups, eps);
   return WindowGradient(p, groups, eps, params_.velocity.window_n,
                         params_.velocity.window_spacing);
+}
+
+double ControlCore::SpeedLimit(double v_max) const {
+  return params_.velocity.clamp_speed ? v_max : std::numeric_limits<double>::infinity();
 }
 
 void ControlCore::UpdateSources(const ControlInput& in, ControlOutput* out) {
@@ -76,7 +81,7 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
   for (std::size_t i = 0; i < n; ++i) {
     const FingerInput& f = in.fingers[i];
     // eq. (2) on the gradient of the N^3 window around the RCP
-    Eigen::Vector3d v = VelocityFromGradient(Gradient(f.p_W, groups), vp.k_v, vp.v_max_rcp);
+    Eigen::Vector3d v = VelocityFromGradient(Gradient(f.p_W, groups), vp.k_v, SpeedLimit(vp.v_max_rcp));
     const PadContact* contact = nullptr;
     for (const PadContact& c : in.contacts)
       if (c.pad == f.pad && !c.is_palm) contact = &c;
@@ -88,7 +93,7 @@ void ControlCore::FingerVelocities(const ControlInput& in, const std::vector<Sou
       const NormalEstimate est = ContactNormal(f.pad, in.step, contact->p_W, hint);
       out->normals[i] = est;
       // contact state: v projected onto the tangent plane; else the primary v
-      if (est.valid && !in.reconfiguring)
+      if (est.valid && (!in.reconfiguring || params_.contact.project_in_reconfiguration))
         v = ContactStateVelocity(v, est.n_W, params_.contact.press_speed,
                                  params_.contact.keep_speed);
       if (est.valid)
@@ -135,7 +140,7 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
       weights.push_back(vp.finger_weights[static_cast<std::size_t>(in.fingers[i].finger) % 5]);
     }
     out->v_tcp_W = VelocityFromGradient(
-        -TcpVelocity(parts, weights, vp.k_cs, vp.k_cs_perp), 1.0, vp.v_max_tcp);
+        -TcpVelocity(parts, weights, vp.k_cs, vp.k_cs_perp), 1.0, SpeedLimit(vp.v_max_tcp));
     const double n2 = in.palm_n_W.squaredNorm();
     if (params_.palm.yield_in_contact && n2 > 1e-12 &&
         std::any_of(in.contacts.begin(), in.contacts.end(), [](const PadContact& c) { return c.is_palm; })) {
@@ -159,7 +164,7 @@ void ControlCore::TcpAndPalm(const ControlInput& in, const std::vector<SourceGro
     goal.Push(target, 1.0);
     std::vector<SourceGroup> g = groups;
     g.push_back({&goal, AttractiveCoefficient(params_.field.C_a, 1.0)});
-    out->v_tcp_W = VelocityFromGradient(Gradient(in.p_tcp_W, g), vp.k_v, vp.v_max_tcp);
+    out->v_tcp_W = VelocityFromGradient(Gradient(in.p_tcp_W, g), vp.k_v, SpeedLimit(vp.v_max_tcp));
   }
   // IV.F: palm normal toward the centre of mass of P_a within d_m of the TCP
   out->has_palm_target = PalmTarget(field_, in.p_tcp_W, params_.palm, &out->palm_target_W);

@@ -73,6 +73,12 @@ DeadlockDetector::DeadlockDetector(const DeadlockParams& params, double dt)
     : params_(params), tcp_(params.filter_tau, dt), rcp_(params.filter_tau, dt) {
   params_.Validate();
   quiet_until_ = params_.warmup_steps;
+  if (params_.filters_start_moving) ResetFilters();
+}
+
+void DeadlockDetector::ResetFilters() {
+  tcp_.Reset(params_.nu_tcp_max);
+  rcp_.Reset(params_.nu_rcp_min);
 }
 
 DeadlockDetector::Transition DeadlockDetector::Enter(Mode m, Transition t) {
@@ -102,7 +108,7 @@ DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double r
     case Mode::kSmall:
       // until nu_tcp exceeds nu_tcp_max (bounded in time)
       if ((nu_tcp > params_.nu_tcp_max && in_mode_ >= params_.min_small_steps) ||
-          in_mode_ >= params_.max_small_steps) {
+          (params_.max_small_steps > 0 && in_mode_ >= params_.max_small_steps)) {
         quiet_until_ = steps_ + params_.refractory_steps;
         return Enter(Mode::kExploring, Transition::kSmallEnd);
       }
@@ -111,8 +117,7 @@ DeadlockDetector::Transition DeadlockDetector::Update(double tcp_speed, double r
       if (in_mode_ >= params_.large_steps) {
         quiet_until_ = steps_ + params_.refractory_steps;
         // the move back restarts the speed history
-        tcp_.Reset(params_.nu_tcp_max);
-        rcp_.Reset(params_.nu_rcp_min);
+        ResetFilters();
         return Enter(Mode::kExploring, Transition::kLargeEnd);
       }
       return Transition::kNone;

@@ -6,6 +6,11 @@
 #include <immintrin.h>
 
 namespace tactex::exploration {
+namespace {
+// r^2 + eps^2 is floored at (1 um)^2: with eps = 0 (the paper's 1/r) the
+// kernel stays finite at a source itself; any eps >= 1 um leaves it unchanged
+constexpr float kSourceGuard2 = 1e-12f;
+}  // namespace
 
 void PointSet::Clear() {
   x.clear();
@@ -46,7 +51,9 @@ double PointSet::TotalWeight() const {
   return s;
 }
 
-double HarmonicKernel(double r, double eps) { return 1.0 / std::sqrt(r * r + eps * eps); }
+double HarmonicKernel(double r, double eps) {
+  return 1.0 / std::sqrt(std::max(r * r + eps * eps, static_cast<double>(kSourceGuard2)));
+}
 
 namespace {
 
@@ -61,7 +68,7 @@ float KernelSum(const PointSet& s, float px, float py, float pz, float eps2) {
   float acc = 0.0f;
   for (std::size_t i = 0; i < n; ++i) {
     const float dx = px - x[i], dy = py - y[i], dz = pz - z[i];
-    acc += w[i] / std::sqrt(dx * dx + dy * dy + dz * dz + eps2);
+    acc += w[i] / std::sqrt(std::max(dx * dx + dy * dy + dz * dz + eps2, kSourceGuard2));
   }
   return acc;
 }
@@ -78,7 +85,7 @@ __attribute__((target("avx2"))) void KernelSumsAvx2(const PointSet& s, const flo
                                                      const float* py, const float* pz, int m,
                                                      float eps2, float* out) {
   const std::size_t n = s.size();
-  const __m256 ve = _mm256_set1_ps(eps2);
+  const __m256 ve = _mm256_set1_ps(eps2), vg = _mm256_set1_ps(kSourceGuard2);
   for (int k = 0; k < m; k += 8) {
     const __m256 vx = _mm256_loadu_ps(px + k), vy = _mm256_loadu_ps(py + k),
                  vz = _mm256_loadu_ps(pz + k);
@@ -88,7 +95,7 @@ __attribute__((target("avx2"))) void KernelSumsAvx2(const PointSet& s, const flo
       const __m256 dy = _mm256_sub_ps(vy, _mm256_broadcast_ss(&s.y[i]));
       const __m256 dz = _mm256_sub_ps(vz, _mm256_broadcast_ss(&s.z[i]));
       __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
-      d2 = _mm256_add_ps(_mm256_add_ps(d2, _mm256_mul_ps(dz, dz)), ve);
+      d2 = _mm256_max_ps(_mm256_add_ps(_mm256_add_ps(d2, _mm256_mul_ps(dz, dz)), ve), vg);
       acc = _mm256_add_ps(acc, _mm256_div_ps(_mm256_broadcast_ss(&s.w[i]), _mm256_sqrt_ps(d2)));
     }
     _mm256_storeu_ps(out + k, acc);
@@ -98,7 +105,7 @@ __attribute__((target("avx2"))) void KernelSumsAvx2(const PointSet& s, const flo
 void KernelSumsSse2(const PointSet& s, const float* px, const float* py, const float* pz, int m,
                     float eps2, float* out) {
   const std::size_t n = s.size();
-  const __m128 ve = _mm_set1_ps(eps2);
+  const __m128 ve = _mm_set1_ps(eps2), vg = _mm_set1_ps(kSourceGuard2);
   for (int k = 0; k < m; k += 4) {
     const __m128 vx = _mm_loadu_ps(px + k), vy = _mm_loadu_ps(py + k), vz = _mm_loadu_ps(pz + k);
     __m128 acc = _mm_setzero_ps();
@@ -107,7 +114,7 @@ void KernelSumsSse2(const PointSet& s, const float* px, const float* py, const f
       const __m128 dy = _mm_sub_ps(vy, _mm_set1_ps(s.y[i]));
       const __m128 dz = _mm_sub_ps(vz, _mm_set1_ps(s.z[i]));
       __m128 d2 = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
-      d2 = _mm_add_ps(_mm_add_ps(d2, _mm_mul_ps(dz, dz)), ve);
+      d2 = _mm_max_ps(_mm_add_ps(_mm_add_ps(d2, _mm_mul_ps(dz, dz)), ve), vg);
       acc = _mm_add_ps(acc, _mm_div_ps(_mm_set1_ps(s.w[i]), _mm_sqrt_ps(d2)));
     }
     _mm_storeu_ps(out + k, acc);
@@ -147,7 +154,7 @@ Eigen::Vector3d AnalyticGradient(const Eigen::Vector3d& p, const std::vector<Sou
     float gx = 0.0f, gy = 0.0f, gz = 0.0f;
     for (std::size_t i = 0; i < s.size(); ++i) {
       const float dx = px - s.x[i], dy = py - s.y[i], dz = pz - s.z[i];
-      const float d2 = dx * dx + dy * dy + dz * dz + eps2;
+      const float d2 = std::max(dx * dx + dy * dy + dz * dz + eps2, kSourceGuard2);
       // d/dp of (d2)^(-1/2) = -(p - p_i) (d2)^(-3/2)
       const float f = s.w[i] / (d2 * std::sqrt(d2));
       gx -= f * dx;

@@ -30,7 +30,7 @@ void CheckRelations(const DeadlockParams& p) {
                                             " must be < deadlock.nu_rcp_min = " + hal::FormatNumber(p.nu_rcp_min));
   Require(p.nu_tcp_max > p.nu_tcp_min, "deadlock.nu_tcp_max = " + hal::FormatNumber(p.nu_tcp_max) +
                                            " must be > deadlock.nu_tcp_min = " + hal::FormatNumber(p.nu_tcp_min));
-  Require(p.min_small_steps <= p.max_small_steps, "deadlock.min_small_steps = " + std::to_string(p.min_small_steps) +
+  Require(p.max_small_steps == 0 || p.min_small_steps <= p.max_small_steps, "deadlock.min_small_steps = " + std::to_string(p.min_small_steps) +
                                                       " must be <= deadlock.max_small_steps = " +
                                                       std::to_string(p.max_small_steps));
 }

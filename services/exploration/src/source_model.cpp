@@ -151,14 +151,17 @@ SourceField::SourceField(const FieldParams& params, const ObjectEstimate& est,
   est.Validate();
   space_.X_WB = BoxFrame(est);
   space_.half_extents = 0.5 * est.extents;
-  for (const Eigen::Vector3d& p : MakeAttractiveGrid(est, params_.grid_spacing)) {
+  // the grid's box: the estimate grown by grid_margin on each side
+  ObjectEstimate grid_box = est;
+  grid_box.extents += Eigen::Vector3d::Constant(2.0 * params_.grid_margin);
+  for (const Eigen::Vector3d& p : MakeAttractiveGrid(grid_box, params_.grid_spacing)) {
     attractive_.Push(p, 1.0);
     delete_r2_.push_back(params_.d_min * params_.d_min);
   }
   attractive_initial_ = static_cast<int>(attractive_.size());
   if (params_.refine_after_stall_steps > 0) {
     const double h = params_.refine_near_max;
-    for (const Eigen::Vector3d& c : MakeGridCellCentres(est, params_.grid_spacing, params_.refine_outer_cells,
+    for (const Eigen::Vector3d& c : MakeGridCellCentres(grid_box, params_.grid_spacing, params_.refine_outer_cells,
                                                         params_.refine_cell_subdivision)) {
       candidate_voxels_[RepulsiveClusters::KeyOf(c, h)].push_back(static_cast<std::uint32_t>(candidates_.size()));
       candidates_.push_back({c, std::numeric_limits<double>::infinity(), false});

@@ -72,6 +72,7 @@ class ControlCore {
                         ControlOutput* out);
   NormalEstimate ContactNormal(int pad, int step, const Eigen::Vector3d& p_c,
                                const Eigen::Vector3d& hint);
+  double SpeedLimit(double v_max) const;  ///< v_max, or infinity with velocity.clamp_speed off
   void TcpAndPalm(const ControlInput& in, const std::vector<SourceGroup>& groups,
                   ControlOutput* out) const;
 

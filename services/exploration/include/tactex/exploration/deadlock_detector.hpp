@@ -84,6 +84,7 @@ class DeadlockDetector {
 
  private:
   Transition Enter(Mode m, Transition t);
+  void ResetFilters();  ///< nu_tcp = nu_tcp_max, nu_rcp = nu_rcp_min: a hand that moves
   DeadlockParams params_;
   LowPass tcp_, rcp_;
   Mode mode_ = Mode::kExploring;

@@ -28,6 +28,9 @@ using hal::VisitGroup;
 /// Attractive grid, repulsive sources and the dynamic field (paper IV.A, IV.B).
 struct FieldParams {
   double grid_spacing = 0.02;
+  // The paper's |P_a| counts (Fig. 5) need a grid over the box grown on each
+  // side: no spacing over the box alone gives them (docs/PAPER.md, "Grid").
+  double grid_margin = 0.0;
   double exploration_margin = 0.02;
   double C_a = 1.0;
   double k_P = 0.5;
@@ -51,12 +54,16 @@ struct FieldParams {
   void Visit(V& v) {
     v("grid_spacing", grid_spacing, {"m", Closed(0.005, 0.5),
         "nominal spacing of the attractive grid P_a; an axis of extent e gets round(e / spacing) + 1 sources"});
+    v("grid_margin", grid_margin, {"m", Closed(0, 0.1),
+        "P_a spans the estimated box grown by this on each side (0: the box; 0.02 with spacing 0.05: the paper's "
+        "counts)"});
     v("exploration_margin", exploration_margin, {"m", AtLeast(0),
         "contacts count as inside the exploration space up to this far outside the estimated box"});
     v("C_a", C_a, {"potential m", Above(0), "total attractive strength C_a"});
     v("k_P", k_P, {"", Open(0, 1), "repulsive strength C_r = k_P C_a"});
-    v("softening", softening, {"m", Above(0),
-        "softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2); keeps the field bounded at a source"});
+    v("softening", softening, {"m", AtLeast(0),
+        "softening eps of the harmonic kernel 1/sqrt(r^2 + eps^2); keeps the field bounded at a source (0: 1/r, the "
+        "paper, with r floored at 1 um at the source itself)"});
     v("d_min", d_min, {"m", Above(0), "an attractive source is deleted when a fingertip comes this close"});
     v("cluster_cell", cluster_cell, {"m", Closed(1e-4, 0.1),
         "edge of the voxel cells that cluster P_r (centroid + count per cell)"});
@@ -86,6 +93,7 @@ struct VelocityParams {
   double k_v = 0.004;
   double v_max_rcp = 0.10;
   double v_max_tcp = 0.04;
+  bool clamp_speed = true;
   std::array<double, 5> finger_weights{{1.0, 1.0, 1.0, 0.35, 0.35}};  ///< thumb, index, middle, ring, little
   double k_cs = 0.6;
   double k_cs_perp = 3.0;
@@ -100,6 +108,9 @@ struct VelocityParams {
     v("k_v", k_v, {"m/s per potential/m", Above(0), "gain of eq. (2)"});
     v("v_max_rcp", v_max_rcp, {"m/s", Above(0), "RCP speed limit: eq. (2)'s speed is clamped to it"});
     v("v_max_tcp", v_max_tcp, {"m/s", Above(0), "TCP speed limit: eq. (2)'s speed is clamped to it"});
+    v("clamp_speed", clamp_speed, Flag(
+        "eq. (2)'s RCP and TCP speeds are clamped to v_max_rcp / v_max_tcp (0: v = -k_v grad as written, the paper; "
+        "the backend's own limits still apply)"));
     VisitArray(v, "finger_weights", finger_weights, {"", AtLeast(0),
         "contribution of each finger (thumb .. little) to the TCP; their sum > 0"});
     v("k_cs", k_cs, {"", AtLeast(0), "k_c[0]: weight of the in-plane parts V_cs"});
@@ -122,6 +133,9 @@ struct ContactParams {
   // into the surface (late in a run, when the remaining attractive sources lie
   // inside the object) crawling at a fraction of it (docs/RESULTS.md).
   bool keep_speed = true;
+  // The paper projects in the contact state whatever the field; in a small
+  // reconfiguration the primary velocity of P_r' pushes away from the surface.
+  bool project_in_reconfiguration = false;
 
   template <class V>
   void Visit(V& v) {
@@ -134,6 +148,9 @@ struct ContactParams {
         "contact state: the RCP is also pressed toward the surface (-n_est) at this speed; 0 = pure projection"});
     v("keep_speed", keep_speed, Flag(
         "contact state: the tangent projection keeps the primary velocity's length (0: plain projection, the paper)"));
+    v("project_in_reconfiguration", project_in_reconfiguration, Flag(
+        "contact state also during a small reconfiguration: its velocity is projected too (1: the paper; 0: the "
+        "primary velocity of P_r' unprojected)"));
   }
   void Validate() const;
 };
@@ -152,6 +169,9 @@ struct DeadlockParams {
   int max_small_steps = 75;
   int min_small_steps = 0;
   int large_steps = 50;
+  // A filter starting at 0 reads a still hand, so with no warm-up a large
+  // reconfiguration fires at step 0.
+  bool filters_start_moving = false;
   // A finger lying on the object with its unsensed links cannot be pulled
   // straight out through it: the hand stays wedged, and every further
   // reconfiguration ends where it began.
@@ -179,9 +199,13 @@ struct DeadlockParams {
     v("nu_tcp_max", nu_tcp_max, {"m/s", Above(0), "a small reconfiguration ends above this; > nu_tcp_min"});
     v("warmup_steps", warmup_steps, {"steps", AtLeast(0), "no detection during the first steps"});
     v("refractory_steps", refractory_steps, {"steps", AtLeast(0), "no detection this long after a reconfiguration"});
-    v("max_small_steps", max_small_steps, {"steps", AtLeast(1), "a small reconfiguration ends after this anyway"});
+    v("max_small_steps", max_small_steps, {"steps", AtLeast(0),
+        "a small reconfiguration ends after this anyway (0: only when nu_tcp exceeds nu_tcp_max, the paper)"});
     v("min_small_steps", min_small_steps, {"steps", AtLeast(0),
-        "... and lasts at least this long, whatever nu_tcp (0: the paper); <= max_small_steps"});
+        "... and lasts at least this long, whatever nu_tcp (0: the paper); <= max_small_steps unless that is 0"});
+    v("filters_start_moving", filters_start_moving, Flag(
+        "the speed filters start at nu_tcp_max / nu_rcp_min, as after a large reconfiguration, so no warm-up is "
+        "needed (0: at 0, a still hand)"));
     v("large_steps", large_steps, {"steps", AtLeast(1), "duration of the move back to the start"});
     v("large_open_fingers", large_open_fingers, Flag(
         "large reconfiguration: joints driven back to their start angles by force-limited motors (0: RCPs pulled "
@@ -208,6 +232,9 @@ struct PalmParams {
   double gain = 1.5;
   double max_torque = 0.0;
   bool yield_in_contact = false;  ///< off by default: the paper's palm only senses (docs/RESULTS.md)
+  // With no source within d_m the paper gives the palm no target, and it
+  // keeps the orientation it has.
+  bool fallback_to_mean = true;
 
   template <class V>
   void Visit(V& v) {
@@ -217,6 +244,8 @@ struct PalmParams {
     v("max_torque", max_torque, {"N m", AnyFinite(), "palm torque limit; <= 0: backend default"});
     v("yield_in_contact", yield_in_contact, Flag(
         "while a palm pad touches, the TCP velocity loses its part along the palm normal (the palm slides)"));
+    v("fallback_to_mean", fallback_to_mean, Flag(
+        "with no attractive source within d_m the palm turns toward the mean of all of P_a (0: no target, the paper)"));
   }
   void Validate() const;
 };
