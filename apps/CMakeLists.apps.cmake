@@ -26,6 +26,8 @@ if(TARGET tactex_dds)
     endif()
   endforeach()
   install(TARGETS tactex-server tactex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # the named parameter sets of `tactex explore --preset`
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/presets DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/config)
   foreach(app tactex-server tactex)
     tactex_install_rpath(${app} ${CMAKE_INSTALL_BINDIR})
   endforeach()

@@ -105,7 +105,7 @@ struct LocalService {
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
             const std::string& out_dir, const std::vector<std::string>& params, double timeout_s,
-            const std::string& strategy, bool quiet, const std::string& params_file) {
+            const std::string& strategy, bool quiet, const std::string& params_file, const std::string& preset) {
   const bool local = ls.enabled;
   dds::GoalSpec goal = cli::MakeGoal(obj);
   goal.max_steps = steps;
@@ -114,6 +114,9 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     throw std::invalid_argument("--strategy '" + strategy + "' is not one of field, naive");
   }
   if (strat != exploration::Strategy::kPotentialField) goal.params.emplace_back("strategy", static_cast<int>(strat));
+  // the preset first, then the file, then each --param: the later wins
+  if (!preset.empty())
+    for (const auto& p : cli::ReadParamsFile(cli::PresetFile(preset))) goal.params.push_back(p);
   if (!params_file.empty())
     for (const auto& p : cli::ReadParamsFile(params_file)) goal.params.push_back(p);
   for (const std::string& p : params) {
@@ -447,6 +450,10 @@ int main(int argc, char** argv) {
   explore->add_option("--params-file", params_file,
                       "exploration parameters from YAML (field: {d_min: 0.01}); --param wins")
       ->check(CLI::ExistingFile);
+  std::string preset;
+  explore->add_option("--preset", preset,
+                      "a shipped parameter set: paper (section IV as written) or tactex (the defaults); "
+                      "--params-file and --param on top");
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
   explore->add_option("--out", out_dir, "output folder")->required();
   bool quiet = false;
@@ -486,6 +493,8 @@ int main(int argc, char** argv) {
   params_cmd->add_flag("--json", params_json, "as a JSON array of objects");
   params_cmd->add_option("--backend-params", backend_params, "the backend's options (--backend-options) instead")
       ->check(CLI::IsMember({"sim"}));
+  std::string params_preset;
+  params_cmd->add_option("--preset", params_preset, "the values of a shipped preset (paper, tactex) as DEFAULT");
   auto* resources = app.add_subcommand("resources", "where shipped files are looked up: kind and directory, in search order");
 
   CLI11_PARSE(app, argc, argv);
@@ -494,7 +503,7 @@ int main(int argc, char** argv) {
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
       if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))
         throw std::invalid_argument("--backend-options and --config configure the --local service: give --local");
-      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file);
+      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file, preset);
     }
     if (*status) return Status(c, goal_id);
     if (*fetch) return Fetch(c, goal_id, fetch_out);
@@ -507,7 +516,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*params_cmd) {
-      std::cout << cli::ParamsListing(params_json, backend_params);
+      std::cout << cli::ParamsListing(params_json, backend_params, params_preset);
       return 0;
     }
     if (*scenes) {

@@ -57,8 +57,14 @@ nlohmann::json ParamsJson(const exploration::ExplorationParams& p);
 /// false, enums by name ("strategy: naive"). Throws std::invalid_argument
 /// naming an unknown parameter or a value of the wrong kind.
 std::vector<std::pair<std::string, double>> ReadParamsFile(const std::string& path);
+/// The shipped parameter file of a named preset ("paper", "tactex"):
+/// presets/<name>.yaml on the config resource path (hal::FindResource).
+/// Throws std::invalid_argument for a name that is not a word, and
+/// std::runtime_error naming every path tried when there is no such file.
+std::string PresetFile(const std::string& name);
 /// `tactex params`: one line a parameter (name, default, unit, range, meaning)
-/// or, json, a JSON array of objects; backend "sim": the sim backend's options.
-std::string ParamsListing(bool json, const std::string& backend);
+/// or, json, a JSON array of objects; backend "sim": the sim backend's options;
+/// preset non-empty: the preset's values in place of the defaults.
+std::string ParamsListing(bool json, const std::string& backend, const std::string& preset = "");
 
 }  // namespace tactex::cli

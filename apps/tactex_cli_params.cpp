@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/params.hpp"
+#include "tactex/hal/resources.hpp"
 #include "tactex_cli.hpp"
 #ifdef TACTEX_HAVE_SIM_PARAMS
 #include "sim_params.hpp"
@@ -28,8 +30,13 @@ nlohmann::json Value(const hal::ParamInfo& r) {
   return r.value;
 }
 
-std::vector<hal::ParamInfo> Rows(const std::string& backend) {
-  if (backend.empty()) return hal::ListParams(exploration::ExplorationParams{});
+std::vector<hal::ParamInfo> Rows(const std::string& backend, const std::string& preset) {
+  if (!preset.empty() && !backend.empty()) throw std::invalid_argument("--preset lists exploration parameters only");
+  if (backend.empty()) {
+    exploration::ExplorationParams p;
+    if (!preset.empty()) exploration::ApplyParamOverrides(ReadParamsFile(PresetFile(preset)), &p);
+    return hal::ListParams(p);
+  }
 #ifdef TACTEX_HAVE_SIM_PARAMS
   if (backend == "sim") return hal::ListParams(sim::SimParams{});
 #endif
@@ -103,8 +110,16 @@ nlohmann::json ParamsJson(const exploration::ExplorationParams& p) {
   return j;
 }
 
-std::string ParamsListing(bool json, const std::string& backend) {
-  const std::vector<hal::ParamInfo> rows = Rows(backend);
+std::string PresetFile(const std::string& name) {
+  const bool word = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!word) throw std::invalid_argument("--preset '" + name + "' is not a preset name (paper, tactex)");
+  return hal::FindResource(hal::ResourceKind::kConfig, "presets/" + name + ".yaml");
+}
+
+std::string ParamsListing(bool json, const std::string& backend, const std::string& preset) {
+  const std::vector<hal::ParamInfo> rows = Rows(backend, preset);
   if (json) {
     nlohmann::json list = nlohmann::json::array();
     for (const hal::ParamInfo& r : rows)

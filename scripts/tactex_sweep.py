@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """Mean coverage of one parameter set over every shipped scene and several start poses.
 
-usage: tactex_sweep.py [--params "dotted.name=value,..."] [--sim-options YAML] [--backend sim|stub]
+usage: tactex_sweep.py [--preset paper|tactex] [--params "dotted.name=value,..."] [--sim-options YAML]
+                       [--backend sim|stub]
                        [--standoffs 0.054,0.057,...] [--jobs J] [--steps N] [--tag TAG]
                        [--scenes NAME,...] [--build DIR]
 
 Runs build/services/exploration/tactex_explore_scene (the exploration core on the ODE
 backend, no DDS; the same estimate and pose as `tactex explore --scene`, so each run is the
 service's run bit for bit) for each scene of models/scenes and each initial TCP standoff, with the
-overrides given (the names a goal's overrides use, see param_overrides.hpp) and the
+preset's parameters (config/presets/NAME.yaml, as `tactex explore --preset`) and the
+overrides given on top (the names a goal's overrides use, see param_overrides.hpp) and the
 simulation options given (sim_backend/README.md), then prints the mean coverage per scene
 and over all runs, the largest number of reconfigurations, the contacts' mean and largest
 distance to the true surface, the mean Chamfer distance and the mean physics CPU time per
@@ -32,7 +34,8 @@ Run = collections.namedtuple("Run", "scene standoff coverage reconfigurations me
 
 def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--params", default="", help="overrides by dotted name, comma-separated")
+    ap.add_argument("--preset", default="", help="a shipped parameter set, config/presets/NAME.yaml")
+    ap.add_argument("--params", default="", help="overrides by dotted name, comma-separated (after the preset's)")
     ap.add_argument("--sim-options", default="", help="backend options (YAML flow map)")
     ap.add_argument("--backend", default="sim", choices=["sim", "stub"],
                     help="sim (ODE) or stub (kinematic, analytic objects only; unpaced unless "
@@ -60,7 +63,32 @@ def parse_args():
         if s not in known:
             ap.error("--scenes: unknown scene '%s' (shipped: %s)" % (s, ", ".join(known)))
     a.tool = os.path.join(a.build, TOOL_IN_BUILD)
+    if a.preset:
+        path = os.path.join(ROOT, "config", "presets", a.preset + ".yaml")
+        if not os.path.isfile(path):
+            ap.error("--preset: no %s" % path)
+        a.params = ",".join(preset_overrides(path) + ([a.params] if a.params else []))
     return a
+
+
+def preset_overrides(path):
+    """A parameter file's values as dotted overrides: maps nest, lists are arrays, bools 0/1."""
+    import yaml  # only for presets
+    out = []
+
+    def walk(node, name):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, "%s.%s" % (name, k) if name else str(k))
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, "%s[%d]" % (name, i))
+        else:
+            out.append("%s=%s" % (name, int(node) if isinstance(node, bool) else node))
+
+    with open(path) as f:
+        walk(yaml.safe_load(f) or {}, "")
+    return out
 
 
 def scenes():
@@ -108,8 +136,8 @@ def main():
     # physics CPU per control period (runs share the cores with --jobs - 1
     # others: compare sets run alike)
     for scene, rs in by_scene.items():
-        print("%-36s %.3f  mean dist %4.2f mm  max dist %5.2f mm  chamfer %4.2f mm  physics %4.0f us" %
-              (scene, mean(rs, "coverage"), mean(rs, "mean_dist"), max(r.max_dist for r in rs),
+        print("%-36s %.3f  N_r %4.1f  mean dist %4.2f mm  max dist %5.2f mm  chamfer %4.2f mm  physics %4.0f us" %
+              (scene, mean(rs, "coverage"), mean(rs, "reconfigurations"), mean(rs, "mean_dist"), max(r.max_dist for r in rs),
                mean(rs, "chamfer"), mean(rs, "physics")))
     print("%s: mean coverage %.3f over %d runs (%d failed), max reconfigurations %d, "
           "mean dist %.2f mm, max dist %.2f mm, chamfer %.2f mm, physics %.0f us" %

@@ -37,6 +37,17 @@ set_tests_properties(apps.explore_rejects_an_unknown_parameter_in_a_params_file 
   PASS_REGULAR_EXPRESSION "unknown parameter field.warp")
 # the stub unpaced through --backend-options: its full run covers its virtual
 # sphere (0.962 measured)
+# the shipped presets: paper differs from tactex (the defaults) in exactly the departures
+add_test(NAME apps.presets_parse_and_differ_in_the_departures
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/presets_test.py ${CMAKE_SOURCE_DIR} ${_tactex})
+# the paper's method through the CLI, the preset found on the config path, --param on top
+add_test(NAME apps.explore_stub_runs_the_paper_preset
+  COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_paper_preset --steps 300
+          --param field.softening=0.0 --param velocity.clamp_speed=False --param deadlock.warmup_steps=0
+          --param field.grid_spacing=0.05 --param field.d_min=0.015
+          -- --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close --preset paper
+             --param field.d_min=0.015 --steps 300)
+set_tests_properties(apps.explore_stub_runs_the_paper_preset PROPERTIES TIMEOUT 300)
 add_test(NAME apps.explore_stub_unpaced_reports_its_coverage
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_unpaced --steps 2500 --min-coverage 0.9
           -- --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close)
