@@ -60,9 +60,9 @@ while read -r kind dir; do
   [[ $dir == "$p"/* ]] || fail "$kind directory $dir is not under the moved prefix $p"
 done < "$tmp/resources.txt"
 
-# one short exploration: plugins, worker, config, QoS and model from the prefix
+# one short exploration: plugins, worker, config, QoS, preset and model from the prefix
 run=("$p/bin/tactex" explore --local --backend stub --backend-options '{time_scale: 0}' --scene sphere_r50_close
-     --steps 50 --quiet --out "$tmp/out")
+     --preset paper --steps 50 --quiet --out "$tmp/out")
 cd "$tmp"
 if command -v strace > /dev/null; then
   strace -f -qq -o "$tmp/trace" -e trace=%file "${run[@]}"
@@ -71,10 +71,10 @@ if command -v strace > /dev/null; then
     fail "the installed tactex touched the build or source tree"
   fi
   for used in "$libdir/tactex/libtactex_backend_stub.so" tactex-goal-worker share/tactex/config/tactex_qos.xml \
-              share/tactex/models/tactex_hand.urdf share/tactex/models/scenes/sphere_r50_close.yaml; do
+              share/tactex/config/presets/paper.yaml share/tactex/models/tactex_hand.urdf share/tactex/models/scenes/sphere_r50_close.yaml; do
     grep -q "\"$p/.*${used#"$p"/}\"" "$tmp/trace" || fail "strace shows no use of $used under $p"
   done
-  echo "strace: plugin, worker, QoS, model and scene from $p; no file call in $build or $src"
+  echo "strace: plugin, worker, QoS, preset, model and scene from $p; no file call in $build or $src"
 else
   "${run[@]}"
 fi
