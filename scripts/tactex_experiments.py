@@ -4,7 +4,12 @@ the exploration service, with the potential field strategy and with the naive
 baseline, plots each run and writes results.md and results.json.
 
 usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
-                             [--no-baseline] [--poses K] [--tactex PATH]
+                             [--no-baseline] [--presets tactex,paper,naive] [--poses K]
+                             [--tactex PATH]
+
+--presets: the methods to run, in order: tactex (the defaults, config/presets/tactex.yaml),
+paper (section IV as written, config/presets/paper.yaml) and naive (the baseline on the
+defaults); default tactex,naive (tactex only with --no-baseline).
 
 --poses K (K >= 2) also runs every scene and strategy from K start poses (the
 initial TCP standoff spread over 5.4-6.6 cm) and writes poses.md / poses.json:
@@ -30,13 +35,15 @@ def run(cmd, log_path):
         return rc, time.time() - t0
 
 
+# what each method adds to `tactex explore`
+METHODS = {"tactex": [], "paper": ["--preset", "paper"], "naive": ["--strategy", "naive"]}
+
+
 def explore(tactex, scene, outdir, steps, strategy, standoff=None):
     os.makedirs(outdir, exist_ok=True)
-    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--quiet"]
+    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--quiet"] + METHODS[strategy]
     if steps:
         cmd += ["--steps", str(steps)]
-    if strategy != "field":
-        cmd += ["--strategy", strategy]
     if standoff is not None:
         cmd += ["--param", "init.standoff=%.4f" % standoff]
     rc, wall = run(cmd, os.path.join(outdir, "explore.log"))
@@ -128,6 +135,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--scenes", default="", help="comma-separated subset of scene names")
     ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--presets", default="", help="methods, comma-separated: tactex, paper, naive")
     ap.add_argument("--poses", type=int, default=0, help="also run K start poses per scene (K >= 2)")
     ap.add_argument("--tactex", default=os.path.join(ROOT, "build", "apps", "tactex"))
     a = ap.parse_args()
@@ -145,7 +153,10 @@ def main():
     unknown = [s for s in scenes if s not in catalogue]
     if unknown:
         ap.error("unknown scenes: %s (see 'tactex scenes')" % ", ".join(unknown))
-    strategies = ["field"] + ([] if a.no_baseline else ["naive"])
+    strategies = [m for m in a.presets.split(",") if m] or (["tactex"] + ([] if a.no_baseline else ["naive"]))
+    bad = [m for m in strategies if m not in METHODS]
+    if bad:
+        ap.error("--presets: unknown method(s) %s (tactex, paper, naive)" % ", ".join(bad))
     os.makedirs(a.out, exist_ok=True)
     jobs = [(s, st) for st in strategies for s in scenes]
     results = []

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """CI-sized end-to-end run of the experiments command: one scene, a small step
-budget, both strategies; every output file exists and parses, figures are PNGs."""
+budget, the three methods (tactex preset, paper preset, naive); every output
+file exists and parses, figures are PNGs."""
 import json
 import os
 import subprocess
@@ -10,17 +11,18 @@ import tempfile
 root, tactex = sys.argv[1], sys.argv[2]
 out = tempfile.mkdtemp(prefix="tactex-exp-")
 cmd = ["/usr/bin/python3", os.path.join(root, "scripts", "tactex_experiments.py"), "--out", out,
-       "--scenes", "sphere_r50_close", "--steps", "150", "--jobs", "2", "--tactex", tactex]
+       "--scenes", "sphere_r50_close", "--steps", "150", "--jobs", "2", "--tactex", tactex,
+       "--presets", "tactex,paper,naive"]
 subprocess.check_call(cmd)
 rows = json.load(open(os.path.join(out, "results.json")))
-assert [r["strategy"] for r in rows] == ["field", "naive"], rows
+assert [r["strategy"] for r in rows] == ["tactex", "paper", "naive"], rows
 assert "sphere_r50_close" in open(os.path.join(out, "results.md")).read()
-for strategy in ("field", "naive"):
+for strategy in ("tactex", "paper", "naive"):
     d = os.path.join(out, strategy, "sphere_r50_close")
     report = json.load(open(os.path.join(d, "report.json")))
     assert report["final_state"] == "SUCCEEDED", report
     assert report["steps"] == 150, report["steps"]
-    assert report["contacts"] > 0, report
+    assert report["contacts"] > 0 or strategy == "paper", report  # the paper's method may not touch in 150 steps
     assert 0.0 <= report["coverage_5mm"] <= 1.0
     lines = open(os.path.join(d, "progress.csv")).read().splitlines()
     assert lines[0].startswith("step,") and len(lines) == 151, len(lines)
