@@ -12,8 +12,8 @@ namespace tactex::exploration {
 using hal::Status;
 
 namespace {
-// [1/s] large reconfiguration: RCP velocity per metre from its start position,
-// and finger joint rate per radian from its start angle (FingerReturnCommand)
+// [1/s] large reconfiguration: joint rate per radian (or metre) from the start
+// configuration (Io::ReturnCommand), RCP velocity per metre from its start position
 constexpr double kLargeGain = 2.0;
 
 // a joint command without Cartesian tasks: a native backend's virtual
