@@ -153,9 +153,9 @@ Status HardwareHandle::CheckCartesian(const CartesianCommand& cmd) const {
 
 Status HardwareHandle::WriteCartesian(const CartesianCommand& cmd) {
   if (Status s = Require(State::kActive, "WriteCartesian"); !s.ok()) return s;
-  if (Status s = CheckCartesian(cmd); !s.ok()) return s;
-  CartesianInterface* c = loaded_.backend->cartesian();
-  return Track(Barrier(name_, "WriteCartesian", [&] { return c ? c->WriteCartesian(cmd) : ik_->WriteCartesian(cmd); }));
+  MotionCommand m;
+  m.cartesian = cmd;
+  return Write(m);
 }
 
 Status HardwareHandle::Write(const MotionCommand& cmd) {

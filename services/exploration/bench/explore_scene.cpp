@@ -168,6 +168,17 @@ struct Trace : exploration::ExplorationObserver {
     if (every > 0) std::fprintf(stderr, "  event %s at %d\n", exploration::EventKindName(e.kind), e.step);
   }
 };
+// the whole of `text` as a number (no trailing characters)
+bool ParseWhole(const std::string& text, double* out) {
+  std::size_t used = 0;
+  try {
+    *out = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used > 0 && used == text.size();
+}
+
 // "a=1,b=2" or repeated: exploration overrides by dotted name, as a DDS
 // goal's ("field.grid_spacing=0.02,init.standoff=0.056"; strategy=naive|field)
 void Override(exploration::ExplorationParams* p, const std::vector<std::string>& specs) {
@@ -189,15 +200,8 @@ void Override(exploration::ExplorationParams* p, const std::vector<std::string>&
         overrides.emplace_back(k, s == exploration::Strategy::kNaive ? 1.0 : 0.0);
         continue;
       }
-      std::size_t used = 0;
       double v = 0.0;
-      try {
-        v = std::stod(value, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != value.size())
-        throw std::invalid_argument(k + " = '" + value + "' is not a number");
+      if (!ParseWhole(value, &v)) throw std::invalid_argument(k + " = '" + value + "' is not a number");
       overrides.emplace_back(k, v);
     }
   }
@@ -213,14 +217,8 @@ struct Args {
 };
 
 int ParseInt(const std::string& name, const std::string& v, int lo, int hi) {
-  std::size_t used = 0;
-  long x = 0;
-  try {
-    x = std::stol(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != v.size() || x < lo || x > hi)
+  double x = 0.0;
+  if (!ParseWhole(v, &x) || x != std::floor(x) || x < lo || x > hi)
     throw std::invalid_argument(name + " = '" + v + "' must be an integer in [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "]");
   return static_cast<int>(x);

@@ -67,12 +67,11 @@ Status Explorer::Initialise() {
   d.normalize();
   const double reach = 0.5 * estimate_.extents.maxCoeff() + params_.init.standoff;
   q_start_ = kin.SolvePose(js.position, c + reach * d, -d, params_.init.ik_iterations);
-  // where the start configuration puts the RCPs (fingers, then TCP) and the
-  // palm normal: the targets of a large reconfiguration
+  // where the start configuration puts the fingertip RCPs: the targets of a
+  // large reconfiguration that pulls them (large_open_fingers off)
   const hal::KinematicsState ks_start = kin.Forward(q_start_);
   start_rcp_W_.clear();
   for (int r : io_->finger_rcps) start_rcp_W_.push_back(kin.RcpPosition(ks_start, r));
-  start_rcp_W_.push_back(kin.RcpPosition(ks_start, hw_.hand().tcp_rcp()));
   const int total = params_.init.move_steps + params_.init.settle_steps;
   for (int k = 1; k <= total; ++k) {
     if (cancel_.load()) break;
@@ -182,7 +181,7 @@ Status Explorer::WriteLargeReconfiguration(const std::vector<Eigen::Vector3d>& r
   m.joints = io_->ReturnCommand(q_now_, q_start_, kLargeGain, open_fingers);
   if (!open_fingers) {
     ControlOutput out;
-    for (std::size_t i = 0; i + 1 < start_rcp_W_.size(); ++i)
+    for (std::size_t i = 0; i < start_rcp_W_.size(); ++i)
       out.v_rcp_W.push_back(
           VelocityFromGradient(-kLargeGain * (start_rcp_W_[i] - rcp_p[i]), 1.0, params_.velocity.v_max_rcp));
     m.cartesian = io_->Cartesian(out);

@@ -82,7 +82,7 @@ class Explorer {
   int step_ = 0;
   double last_time_ = 0.0;
   Eigen::VectorXd q_start_;
-  std::vector<Eigen::Vector3d> start_rcp_W_;  ///< RCPs at q_start_ (fingers, then TCP)
+  std::vector<Eigen::Vector3d> start_rcp_W_;  ///< fingertip RCPs at q_start_ (thumb..little)
   Eigen::VectorXd q_now_;
   ExplorationResult result_;
   std::vector<FingerState> finger_states_;
