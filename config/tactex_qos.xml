@@ -17,7 +17,7 @@
         <transport_id>tactex_udp</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
-      <!-- this host only: tests and `tactex explore --local` (TACTEX_DDS_LOCALHOST=1) -->
+      <!-- this host only: tests and `tactex explore` with its local option (TACTEX_DDS_LOCALHOST=1) -->
       <transport_descriptor>
         <transport_id>tactex_udp_localhost</transport_id>
         <type>UDPv4</type>
@@ -262,6 +262,66 @@
       </qos>
     </data_writer>
     <data_reader profile_name="service_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- The ROS 2 face (docs/PROTOCOL.md "ROS 2 face"): ROS 2's defaults, so
+         rmw_fastrtps nodes match. Topics and services: RELIABLE, VOLATILE,
+         KEEP_LAST 10 (rmw_qos_profile_default, rmw_qos_profile_services_default);
+         the action's status topic: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1.
+         Writers fed by the control loop (joint states, feedback) bound a
+         wait for the send lock to 1 ms like progress; KEEP_LAST never waits
+         for a reader. A deeper request reader takes a burst of requests. -->
+    <data_writer profile_name="ros2_topic_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>1000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ros2_topic_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="ros2_request_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="ros2_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ros2_status_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>

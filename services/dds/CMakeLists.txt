@@ -2,6 +2,7 @@
 # Fast DDS headers stay in the src/*.cpp files; the public headers are pure C++.
 # SQLite keeps the service's goal state (src/goal_store.cpp).
 # OpenSSL's libcrypto hashes the goals' cancel tokens (src/ownership.cpp).
+# The ROS 2 face (src/ros2_face.cpp) resolves scene names with tactex::scenes.
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
 add_library(tactex_dds SHARED
@@ -21,13 +22,14 @@ add_library(tactex_dds SHARED
   src/exploration_service.cpp
   src/exploration_service_publish.cpp
   src/exploration_service_commands.cpp
+  src/ros2_face.cpp
   src/exploration_client.cpp
   src/warm_heap_reserve.cpp
 )
 tactex_layer_library(tactex_dds dds)
 target_link_libraries(tactex_dds
   PUBLIC tactex::exploration tactex::hal
-  PRIVATE tactex::idl yaml-cpp SQLite::SQLite3 OpenSSL::Crypto Threads::Threads)
+  PRIVATE tactex::idl tactex::ros2_idl tactex::scenes yaml-cpp SQLite::SQLite3 OpenSSL::Crypto Threads::Threads)
 
 # One running goal's backend in its own process (ServiceConfig::goal_isolation):
 # started by the service, spoken to over two pipes (src/worker_pipe.hpp).

@@ -12,6 +12,11 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
     SOURCES representation_test.cpp
     LIBS tactex::dds tactex::scenes tactex::idl TIMEOUT 300)
   target_include_directories(tactex_dds_representation_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
+  # the ROS 2 face as an rmw_fastrtps node sees it (docs/PROTOCOL.md)
+  tactex_add_test(tactex_dds_ros2_face_test
+    SOURCES ros2_face_test.cpp
+    LIBS tactex::dds tactex::scenes tactex::idl tactex::ros2_idl TIMEOUT 300)
+  target_include_directories(tactex_dds_ros2_face_test PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
   tactex_add_test(tactex_dds_unit_test
     SOURCES conversion_test.cpp dispatcher_test.cpp
     LIBS tactex::dds tactex::idl)
@@ -39,7 +44,7 @@ if(TARGET tactex_dds AND TARGET tactex::scenes)
             tactex_dds_security_test)
     add_dependencies(${t} tactex-server tactex)
   endforeach()
-  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_representation_test
+  foreach(t tactex_dds_protocol_test tactex_dds_robustness_test tactex_dds_representation_test tactex_dds_ros2_face_test
             tactex_dds_reliability_test tactex_dds_shipped_binaries_test tactex_dds_pool_test tactex_dds_soak_test
             tactex_dds_security_test)
     foreach(p tactex_backend_stub tactex_backend_sim tactex-goal-worker)

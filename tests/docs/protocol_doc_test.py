@@ -150,6 +150,47 @@ def check_topics(doc, src, failures):
     return doc_topics
 
 
+def check_ros2(doc, src, failures):
+    """The ROS 2 face's table against ros2_face.cpp: names by ROS 2's mapping
+    (topic /x -> rt/x, service /s -> rq/sRequest and rr/sReply), the code's
+    names (Ros2Names), types and profiles."""
+    cpp = (src / "services/dds/src/ros2_face.cpp").read_text()
+    names = {}
+    for field, prefix, base, tail in re.findall(r'(\w+) = "(rt|rq|rr)/"(?: \+ (base|act))?(?: \+ "([^"]*)")?;', cpp):
+        stem = {"base": "tactex/<service>", "act": "tactex/<service>/explore/_action/", "": ""}[base]
+        names[field] = f"{prefix}/{stem}{tail}"
+    m = re.search(r'joint_states = "([^"]+)"', cpp)
+    if m:
+        names["joint_states"] = m.group(1)
+    code = {}
+    for kind, typ, field, profile in re.findall(
+            r'(Writer|Reader)<(\w+::\w+)_PubSubType>\(\s*names_\.(\w+),\s*"(\w+)"', cpp):
+        code[names.get(field, field)] = (typ, kind, profile)
+    aliases = dict(re.findall(r"namespace (\w+) = ([\w:]+);", cpp))
+    rows = table(doc, "ros2")
+    if len(code) < 12:
+        failures.append(f"found only {len(code)} ROS 2 endpoints in ros2_face.cpp: the pattern of this test is stale")
+    seen = set()
+    for ros, dds, typ, wrote, wprof, rprof in rows:
+        mapped = {"rt": "rt" + ros, "rq": "rq" + ros + "Request", "rr": "rr" + ros + "Reply"}[dds[:2]]
+        if dds != mapped:
+            failures.append(f"{ros}: ROS 2 maps it to {mapped}, PROTOCOL.md says {dds}")
+        seen.add(dds)
+        if dds not in code:
+            failures.append(f"PROTOCOL.md lists {dds}, which ros2_face.cpp does not create")
+            continue
+        ctyp, kind, profile = code[dds]
+        ns, name = ctyp.split("::")
+        full = aliases.get(ns, ns) + "::" + name + "_"
+        if full != typ:
+            failures.append(f"{dds}: the code's type is {full}, PROTOCOL.md says {typ}")
+        want = wprof if kind == "Writer" else rprof
+        if profile != want:
+            failures.append(f"{dds}: the code's {kind.lower()} uses {profile}, PROTOCOL.md says {want}")
+    for dds in sorted(set(code) - seen):
+        failures.append(f"ros2_face.cpp creates {dds}, PROTOCOL.md's ROS 2 table does not list it")
+
+
 def idl_structs(idl):
     """struct name -> list of key member names."""
     text = re.sub(r"//.*", "", idl)
@@ -226,6 +267,7 @@ def main():
     doc_topics = check_topics(doc, src, failures)
     check_idl(doc, src, doc_topics, failures)
     check_codes(doc, src, failures)
+    check_ros2(doc, src, failures)
     if failures:
         print("docs/PROTOCOL.md disagrees with the code or the QoS file:")
         for f in failures:

@@ -25,6 +25,12 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   char hex[9];
   std::snprintf(hex, sizeof hex, "%02x%02x%02x%02x", r[0], r[1], r[2], r[3]);
   instance_ = hex;
+  if (config_.ros2_face && !config_.security_dir.empty()) {
+    // ROS 2 nodes hold no certificate of the service's CA: the face would be
+    // a door around DDS Security's ownership
+    config_.ros2_face = false;
+    Log("ROS 2 face off: the service runs with DDS Security (security_dir)");
+  }
   if (config_.goal_isolation == "process") {
     worker_executable_ = config_.worker_executable.empty() ? DefaultWorkerExecutable() : config_.worker_executable;
     if (access(worker_executable_.c_str(), X_OK) != 0)
@@ -63,6 +69,12 @@ void ExplorationService::Impl::CreateEndpoints() {
       *endpoints_, instance_, config_.backend,
       static_cast<std::size_t>(std::max(0, config_.result_warm_reserve_mb)) << 20,
       [this](const std::string& what) { CountFailedWrite(what); });
+  if (config_.ros2_face) {
+    ros2_ = std::make_unique<detail::Ros2Face>(
+        *endpoints_->part, config_, instance_, *hand_, [this] { NotifyDispatcher(); },
+        [this](const std::string& line) { Log(line); });
+    publisher_->SetTap(ros2_.get());
+  }
 }
 
 void ExplorationService::Impl::Start() {
@@ -114,6 +126,7 @@ void ExplorationService::Impl::Stop() {
     stats_.malformed_samples = endpoints_->part->malformed();
   }
   publisher_.reset();
+  ros2_.reset();
   endpoints_.reset();
   Log("stopped");
 }
@@ -140,6 +153,7 @@ void ExplorationService::Impl::DispatchLoop() {
     if (stop_dispatch_) break;
     TakeGoals();
     TakeCommands();
+    TakeRos2();
     CancelGoalsOfLostClients();
     ReapAndStart();
     SweepRetention();
@@ -152,6 +166,16 @@ void ExplorationService::Impl::DispatchLoop() {
       stats_.malformed_samples = endpoints_->part->malformed();
     }
   }
+}
+
+// the ROS 2 face's requests, as native goals and commands
+void ExplorationService::Impl::TakeRos2() {
+  if (!ros2_) return;
+  std::vector<detail::Ros2Face::GoalIn> goals;
+  std::vector<detail::Ros2Face::CommandIn> commands;
+  ros2_->Take(&goals, &commands);
+  for (const auto& g : goals) HandleGoal(g.request, g.from);
+  for (const auto& c : commands) HandleCommand(c.command, c.from);
 }
 
 void ExplorationService::Impl::TakeGoals() {
@@ -275,8 +299,11 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   auto write_progress = [this, id = rec->id, client = rec->client_id](const exploration::ProgressSample& p,
                                                                      std::uint64_t stamp) {
     msg::Progress m = detail::ToIdl(id, client, p, stamp);
+    if (ros2_) ros2_->OnProgress(id, p);
     return endpoints_->progress->write(&m);
   };
+  std::function<void(const hal::JointState&)> write_joints;
+  if (ros2_) write_joints = [face = ros2_.get(), id = rec->id](const hal::JointState& js) { face->OnJoints(id, js); };
   rec->box = std::make_shared<detail::GoalOutbox>();
   if (rec->request) {
     detail::ProcessEnv env;
@@ -286,6 +313,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
     env.step_timeout_s = config_.backend_step_timeout_s;
     env.start_timeout_s = config_.backend_start_timeout_s;
     env.write_progress = write_progress;
+    env.write_joints = write_joints;
     env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
     rec->worker = std::make_unique<detail::GoalProcess>(std::move(*rec->request), rec->scene_name, std::move(env),
                                                         rec->box, [this] { publisher_->Notify(); });
@@ -304,6 +332,7 @@ void ExplorationService::Impl::StartWorker(const RecordPtr& rec) {
   env.evaluate_quality = config_.evaluate_quality;
   env.progress_min_interval_ns = static_cast<std::uint64_t>(config_.progress_min_interval_ms * 1e6);
   env.write_progress = write_progress;
+  env.write_joints = write_joints;
   rec->worker = std::make_unique<detail::GoalWorker>(std::move(*rec->goal), env, rec->box,
                                                       [this] { publisher_->Notify(); });
   rec->goal.reset();

@@ -26,6 +26,7 @@
 #include "goal_process.hpp"
 #include "goal_store.hpp"
 #include "ownership.hpp"
+#include "ros2_face.hpp"
 #include "goal_validation.hpp"
 #include "idl_conversion.hpp"
 #include "service_state.hpp"
@@ -85,6 +86,8 @@ class ExplorationService::Impl {
   detail::GoalLimits limits_;
   std::unique_ptr<detail::ServiceEndpoints> endpoints_;
   std::unique_ptr<detail::GoalPublisher> publisher_;  // over endpoints_
+  std::unique_ptr<detail::Ros2Face> ros2_;  // over endpoints_' participant; null when off
+  void TakeRos2();
 
   detail::GoalDispatcher goals_;
   std::mutex dispatch_mutex_;  // dispatch_pending_

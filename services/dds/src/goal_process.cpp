@@ -209,6 +209,12 @@ GoalResult GoalProcess::Supervise() {
         notify_();
         break;
       }
+      case FrameType::kJoints: {
+        hal::JointState js;
+        if (!DecodeJoints(f.payload, &js)) throw std::runtime_error("malformed joints frame from the worker");
+        if (env_.write_joints) env_.write_joints(js);
+        break;
+      }
       case FrameType::kLoopEnded:
         s.loop_ended = true;
         deadline = now + Seconds(env_.start_timeout_s);

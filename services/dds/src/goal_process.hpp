@@ -25,6 +25,8 @@ struct ProcessEnv {
   /// as WorkerEnv::write_progress (on the supervising thread)
   std::function<bool(const exploration::ProgressSample&, std::uint64_t)> write_progress;
   std::uint64_t progress_min_interval_ns = 0;
+  /// as WorkerEnv::write_joints (on the supervising thread)
+  std::function<void(const hal::JointState&)> write_joints;
 };
 
 class GoalProcess final : public GoalRunner {

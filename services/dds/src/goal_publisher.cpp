@@ -35,6 +35,7 @@ void GoalPublisher::Status(const RecordPtr& rec, GoalState s, ReasonCode code, c
   ++st.revision;
   msg::GoalStatus m = ToIdl(st);
   if (!ep_.status->write(&m)) failed_write_("status of goal " + ToString(rec->id));
+  if (tap_) tap_->OnStatus(st);
 }
 
 GoalStatusInfo GoalPublisher::LastStatus(const RecordPtr& rec) {
@@ -60,6 +61,7 @@ std::string GoalPublisher::Result(const RecordPtr& rec, const GoalResult& r) {
   result_sample_.instance(instance_);
   if (!ep_.result->write(&result_sample_)) failed_write_("result of goal " + ToString(rec->id));
   last_result_bytes_ = msg::Result::getCdrSerializedSize(result_sample_);
+  if (tap_) tap_->OnResult(rec->id, r);
   return EncodeResult(result_sample_);
 }
 
@@ -110,7 +112,9 @@ GoalPublisher::Drained GoalPublisher::Drain(const RecordPtr& rec) {
   for (const auto& e : d.events) {
     msg::ReconfigurationEvent m = ToIdl(rec->id, rec->client_id, rec->event_seq++, e);
     ep_.events->write(&m);
+    if (tap_) tap_->OnEvent(rec->id, e);
   }
+  if (tap_ && !d.cloud.empty()) tap_->OnContacts(rec->id, d.cloud);
   return d;
 }
 

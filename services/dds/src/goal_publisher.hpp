@@ -19,6 +19,17 @@
 
 namespace tactex::dds::detail {
 
+/// Another face of the service that sees what the publisher writes (the ROS 2
+/// face): called after each write, on the writing thread.
+class GoalTap {
+ public:
+  virtual ~GoalTap() = default;
+  virtual void OnStatus(const GoalStatusInfo& st) = 0;  ///< state changes, not replies
+  virtual void OnContacts(const GoalId& id, const std::vector<exploration::ContactPoint>& points) = 0;
+  virtual void OnEvent(const GoalId& id, const exploration::ReconfigurationEvent& e) = 0;
+  virtual void OnResult(const GoalId& id, const GoalResult& r) = 0;
+};
+
 class GoalPublisher {
  public:
   /// failed_write: a writer refused a sample (what it was about)
@@ -56,8 +67,11 @@ class GoalPublisher {
   /// publisher thread, after results went out: heap ready for the next one
   void RefillReserve();
   static constexpr std::chrono::milliseconds kPeriod{10};
+  /// before the service's threads start; nullptr: none
+  void SetTap(GoalTap* tap) { tap_ = tap; }
 
  private:
+  GoalTap* tap_ = nullptr;
   ServiceEndpoints& ep_;
   const std::string instance_, backend_;
   std::function<void(const std::string&)> failed_write_;

@@ -45,6 +45,9 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
   void FlushProgress() {
     if (throttle_.TakeUnsent() && !history.empty()) Write(history.back(), MonotonicNs());
   }
+  void OnJointState(const hal::JointState& js) override {
+    if (env_.write_joints) env_.write_joints(js);
+  }
   void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
     std::lock_guard<std::mutex> lock(box_->mutex);
     if (box_->cloud.size() + c.size() > GoalOutbox::kMaxPendingPoints) {

@@ -53,6 +53,9 @@ struct WorkerEnv {
   std::function<void(long)> on_advance;
   /// When the control loop has ended, before the quality evaluation.
   std::function<void()> on_loop_end;
+  /// Every control period's joint state, on the loop's thread (the ROS 2
+  /// face's /joint_states). Empty: none. Must not wait for a reader.
+  std::function<void(const hal::JointState&)> write_joints;
 };
 
 /// Decides which progress samples go on the wire: the first, then at most

@@ -93,6 +93,7 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "max_object_extent") c.max_object_extent = v.as<double>();
       else if (key == "control_period_s") c.control_period_s = v.as<double>();
       else if (key == "evaluate_quality") c.evaluate_quality = v.as<bool>();
+      else if (key == "ros2_face") c.ros2_face = v.as<bool>();
       else if (key == "result_warm_reserve_mb") c.result_warm_reserve_mb = v.as<int>();
       else if (key == "progress_min_interval_ms") c.progress_min_interval_ms = v.as<double>();
       else if (key == "goal_isolation") c.goal_isolation = v.as<std::string>();
@@ -135,6 +136,7 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "max_object_extent" << YAML::Value << c.max_object_extent;
   out << YAML::Key << "control_period_s" << YAML::Value << c.control_period_s;
   out << YAML::Key << "evaluate_quality" << YAML::Value << c.evaluate_quality;
+  out << YAML::Key << "ros2_face" << YAML::Value << c.ros2_face;
   out << YAML::Key << "result_warm_reserve_mb" << YAML::Value << c.result_warm_reserve_mb;
   out << YAML::Key << "progress_min_interval_ms" << YAML::Value << c.progress_min_interval_ms;
   out << YAML::Key << "goal_isolation" << YAML::Value << c.goal_isolation;

@@ -58,6 +58,7 @@ std::optional<Frame> ReadFrame(FrameParser* parser) {
 class Outlet {
  public:
   Outlet(GoalId id, std::shared_ptr<GoalOutbox> box) : id_(id), box_(std::move(box)) {}
+  void Joints(const hal::JointState& js) { AppendFrame(FrameType::kJoints, EncodeJoints(js), &pending_); }
   void Progress(const exploration::ProgressSample& p, std::uint64_t stamp) {
     AppendFrame(FrameType::kProgress, EncodeProgress(ToIdl(id_, std::string(), p, stamp)), &pending_);
   }
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
   };
   env.on_advance = [&out](long n) { out.Heartbeat(n); };
   env.on_loop_end = [&out] { out.Control(FrameType::kLoopEnded); };
+  if (config.ros2_face) env.write_joints = [&out](const hal::JointState& js) { out.Joints(js); };
   const std::string client_id = goal.client_id;
   GoalWorker worker(std::move(goal), env, box, [] {});
 

@@ -83,6 +83,31 @@ bool SendAll(int fd, const std::string& data) {
   return true;
 }
 
+std::string EncodeJoints(const hal::JointState& js) {
+  const double stamp = js.stamp_s;
+  const std::uint32_t n = static_cast<std::uint32_t>(js.position.size());
+  std::string out(reinterpret_cast<const char*>(&stamp), sizeof stamp);
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(js.position.data()), n * sizeof(double));
+  Eigen::VectorXd v = js.velocity.size() == js.position.size() ? js.velocity : Eigen::VectorXd::Zero(n);
+  out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
+  return out;
+}
+
+bool DecodeJoints(const std::string& p, hal::JointState* js) {
+  constexpr std::size_t kHead = sizeof(double) + sizeof(std::uint32_t);
+  if (p.size() < kHead) return false;
+  std::uint32_t n = 0;
+  std::memcpy(&js->stamp_s, p.data(), sizeof(double));
+  std::memcpy(&n, p.data() + sizeof(double), sizeof n);
+  if (n > 4096 || p.size() != kHead + 2 * n * sizeof(double)) return false;
+  js->position.resize(n);
+  js->velocity.resize(n);
+  std::memcpy(js->position.data(), p.data() + kHead, n * sizeof(double));
+  std::memcpy(js->velocity.data(), p.data() + kHead + n * sizeof(double), n * sizeof(double));
+  return true;
+}
+
 std::string EncodeProgress(const msg::Progress& m) { return Encode(m); }
 std::string EncodeCloudChunk(const msg::CloudChunk& m) { return Encode(m); }
 std::string EncodeEvent(const msg::ReconfigurationEvent& m) { return Encode(m); }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tactex/dds/protocol.hpp"
+#include "tactex/hal/interfaces.hpp"
 #include "tactex_msgs.h"
 
 namespace tactex::dds::detail {
@@ -28,6 +29,7 @@ enum class FrameType : std::uint8_t {
   kExecuting = 14,  ///< empty: the backend is active, the loop starts
   kLoopEnded = 15,  ///< empty: the control loop ended, evaluation follows
   kResult = 16,     ///< msg::Result: the goal's end (last frame)
+  kJoints = 17,     ///< f64 stamp [s], u32 n, n f64 positions, n f64 velocities (ros2_face only)
 };
 
 inline constexpr std::uint32_t kMaxFrameBytes = 512u << 20;
@@ -56,6 +58,10 @@ class FrameParser {
 /// Writes all of `data` to a socket (MSG_NOSIGNAL: a dead peer is an error,
 /// never SIGPIPE); false on error.
 bool SendAll(int fd, const std::string& data);
+
+/// A joint state as a kJoints payload, and back (false on a malformed one).
+std::string EncodeJoints(const hal::JointState& js);
+bool DecodeJoints(const std::string& payload, hal::JointState* js);
 
 /// CDR of an IDL sample, and back (false on a malformed payload).
 std::string EncodeProgress(const msg::Progress& m);

@@ -159,6 +159,7 @@ Status Explorer::ReadAndBuildInput(ControlInput* in, std::vector<Eigen::Vector3d
   std::vector<hal::PadReading> pads;
   if (Status s = hw_.ReadPads(&pads); !s.ok()) return s;
   q_now_ = js.position;
+  for (ExplorationObserver* o : observers_) o->OnJointState(js);
   io_->BuildInput(hw_.kinematics(), q_now_, pads, step_, in, rcp_p);
   return Status::Ok();
 }

@@ -25,6 +25,10 @@ struct ServiceConfig {
   double max_object_extent = 2.0;       ///< largest estimate/scene extent [m]
   double control_period_s = 0.04;       ///< T [s]
   bool evaluate_quality = true;         ///< compute coverage etc. when ground truth exists
+  /// the ROS 2 face (docs/PROTOCOL.md "ROS 2 face"): the Explore action, the
+  /// contact cloud as PointCloud2, /joint_states, reconfiguration events; off
+  /// with DDS Security (ROS 2 nodes have no tactex certificates)
+  bool ros2_face = true;
   /// Live progress of a goal goes on the wire at most once per this interval
   /// [ms], 0..1000, 0 = every step; the first and the last step always go,
   /// and the result keeps every step's row. At the paper's 40 ms period every

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include "tactex/hal/interfaces.hpp"
 
 namespace tactex::exploration {
 
@@ -85,6 +86,8 @@ class ExplorationObserver {
  public:
   virtual ~ExplorationObserver() = default;
   virtual void OnProgress(const ProgressSample&) {}
+  /// every control period: the joints as read at its start
+  virtual void OnJointState(const hal::JointState&) {}
   virtual void OnContacts(const std::vector<ContactPoint>&) {}
   virtual void OnReconfiguration(const ReconfigurationEvent&) {}
   virtual void OnFinished(const ExplorationResult&) {}
