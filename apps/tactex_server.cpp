@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   std::string config_file, backend, name, backend_options, isolation, state_dir, security;
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;
+  bool no_ros2 = false;
   app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
   app.add_option("--backend", backend, "backend plugin: sim (default) or stub");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
                  "DDS Security: this service's directory from scripts/make_security.sh (authentication, access "
                  "control, encryption); without it anyone on the domain can join")
       ->check(CLI::ExistingDirectory);
+  app.add_flag("--no-ros2", no_ros2,
+               "no ROS 2 face (the Explore action, PointCloud2 contacts, /joint_states: docs/PROTOCOL.md); "
+               "config key ros2_face");
   CLI11_PARSE(app, argc, argv);
 
   // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
     if (!isolation.empty()) cfg.goal_isolation = isolation;
     if (step_timeout > 0.0) cfg.backend_step_timeout_s = step_timeout;
     if (!security.empty()) cfg.security_dir = security;
+    if (no_ros2) cfg.ros2_face = false;
     if (!state_dir.empty()) cfg.state_dir = state_dir == "none" ? "" : state_dir;
     else if (cfg.state_dir.empty()) {
       const char* xdg = std::getenv("XDG_STATE_HOME");
@@ -78,6 +83,9 @@ int main(int argc, char** argv) {
     }
     tactex::dds::ExplorationService service(cfg, Log);
     service.Start();
+    if (cfg.ros2_face && cfg.security_dir.empty())
+      Log("ROS 2 face: action /tactex/" + cfg.service_name + "/explore, PointCloud2 /tactex/" + cfg.service_name +
+          "/contacts, /joint_states (--no-ros2 turns it off)");
     if (cfg.security_dir.empty())
       Log("DDS Security is off: any participant on domain " + std::to_string(cfg.domain_id) +
           " can read every topic of this service (--security DIR turns it on)");

@@ -29,6 +29,10 @@ foreach(sub sim_backend exploration dds apps)
     add_subdirectory(${sub})
   endif()
 endforeach()
+# a second DDS vendor (Cyclone DDS) against the service
+if(TARGET tactex-server)
+  add_subdirectory(cyclone)
+endif()
 
 # another CMake project can find_package(tactex) and link tactex::hal
 add_test(NAME cmake_find_package_consumer

@@ -147,13 +147,18 @@ TEST(SafeDeserializer, MalformedPayloadIsDroppedAndCounted) {
   while (pos < a.length && a.data[pos] == b.data[pos]) ++pos;
   ASSERT_LT(pos, a.length);
   a.data[pos] = 2;
-  std::atomic<std::uint64_t> dropped{0};
-  SafePubSubType<msg::GoalRequestPubSubType> safe(&dropped);
+  std::atomic<std::uint64_t> dropped{0}, xcdr2{0};
+  SafePubSubType<msg::GoalRequestPubSubType> safe(&dropped, &xcdr2);
   msg::GoalRequest out;
   EXPECT_FALSE(safe.deserialize(&a, &out));
   EXPECT_EQ(dropped.load(), 1u);
   EXPECT_TRUE(safe.deserialize(&b, &out));
   EXPECT_EQ(dropped.load(), 1u);
+  // an XCDR2 encapsulation (PLAIN_CDR2 LE, 0x0007) is told apart
+  b.data[1] = 0x07;
+  EXPECT_FALSE(safe.deserialize(&b, &out));
+  EXPECT_EQ(dropped.load(), 1u);
+  EXPECT_EQ(xcdr2.load(), 1u);
 }
 
 TEST(Conversion, ResultCloudRoundTripsThroughTheWire) {

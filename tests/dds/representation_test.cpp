@@ -21,9 +21,14 @@ class Xcdr2GoalType final : public msg::GoalRequestPubSubType {
   }
 };
 
-TEST(DataRepresentation, AnXcdr2WriterMatchesAndEverySampleIsDroppedAndCounted) {
+TEST(DataRepresentation, AnXcdr2WriterMatchesAndEverySampleIsDroppedCountedAndLogged) {
   ServiceConfig cfg = MakeConfig("stub");
-  ExplorationService service(cfg);
+  std::mutex log_mutex;
+  std::vector<std::string> log;
+  ExplorationService service(cfg, [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    log.push_back(line);
+  });
   service.Start();
   detail::Participant peer(cfg.domain_id, DefaultQosProfileFile(), "xcdr2-peer");
   fdds::DataWriter* w = PeerWriter(peer, new Xcdr2GoalType(), detail::TopicName(cfg.service_name, "goal"),
@@ -43,6 +48,13 @@ TEST(DataRepresentation, AnXcdr2WriterMatchesAndEverySampleIsDroppedAndCounted) 
   ASSERT_TRUE(w->write(&m));
   EXPECT_TRUE(Eventually([&] { return service.stats().malformed_samples >= 1; }));
   EXPECT_EQ(service.stats().goals_received, 0u) << "an XCDR2 sample reached the service";
+  // the reason, for the peer's developer
+  EXPECT_TRUE(Eventually([&] {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    for (const auto& l : log)
+      if (l.find("written in XCDR2") != std::string::npos && l.find("XCDR1") != std::string::npos) return true;
+    return false;
+  })) << "no log line names the XCDR2 representation as the reason";
 }
 
 }  // namespace

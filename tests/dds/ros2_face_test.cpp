@@ -114,6 +114,13 @@ struct Action {
   fdds::DataReader *feedback = nullptr, *status = nullptr;
 };
 
+// a service whose name is a ROS 2 name token (the face needs one)
+ServiceConfig RosConfig() {
+  ServiceConfig c = MakeConfig("stub");
+  c.service_name = "svc_" + std::to_string(getpid());
+  return c;
+}
+
 ta::Explore_SendGoal_Request_ SphereRequest(const GoalId& id, int steps) {
   ta::Explore_SendGoal_Request_ r;
   r.goal_id().uuid(id);
@@ -146,7 +153,7 @@ bool FieldValue(const sm::PointCloud2_& c, const std::string& name, std::size_t 
 }
 
 TEST(Ros2Face, NamesTypesAndQosFollowTheRos2Conventions) {
-  ServiceConfig cfg = MakeConfig("stub");
+  ServiceConfig cfg = RosConfig();
   cfg.goal_isolation = "thread";
   ExplorationService service(cfg);
   service.Start();
@@ -201,7 +208,7 @@ TEST(Ros2Face, NamesTypesAndQosFollowTheRos2Conventions) {
 }
 
 TEST(Ros2Face, AnActionGoalRunsEndToEndWithFeedbackCloudJointStatesAndResult) {
-  ServiceConfig cfg = MakeConfig("stub");  // process isolation: joint states come through the worker
+  ServiceConfig cfg = RosConfig();  // process isolation: joint states come through the worker
   ExplorationService service(cfg);
   service.Start();
   const std::string s = "/tactex/" + cfg.service_name;
@@ -315,7 +322,7 @@ TEST(Ros2Face, AnActionGoalRunsEndToEndWithFeedbackCloudJointStatesAndResult) {
 }
 
 TEST(Ros2Face, CancelRefusalAndUnknownGoalsAnswerAsActionMsgsSays) {
-  ServiceConfig cfg = MakeConfig("stub");
+  ServiceConfig cfg = RosConfig();
   cfg.backend_options_yaml = "time_scale: 1";  // paced: 300 steps take 12 s
   cfg.goal_isolation = "thread";
   ExplorationService service(cfg);
@@ -366,6 +373,26 @@ TEST(Ros2Face, CancelRefusalAndUnknownGoalsAnswerAsActionMsgsSays) {
   ASSERT_TRUE(again.has_value());
   EXPECT_EQ(again->return_code(), 3);  // ERROR_GOAL_TERMINATED
   EXPECT_TRUE(again->goals_canceling().empty());
+}
+
+TEST(Ros2Face, IsOffForAServiceNameThatIsNoRos2NameAndSaysWhy) {
+  ServiceConfig cfg = MakeConfig("stub");  // "svc-<pid>-<n>": '-' is not allowed in ROS 2 names
+  cfg.goal_isolation = "thread";
+  std::vector<std::string> log;
+  std::mutex m;
+  ExplorationService service(cfg, [&](const std::string& l) {
+    std::lock_guard<std::mutex> lock(m);
+    log.push_back(l);
+  });
+  service.Start();
+  bool said = false;
+  for (const auto& l : log) said = said || l.find("ROS 2 face off") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(detail::IsRos2NameToken("tactex"));
+  EXPECT_TRUE(detail::IsRos2NameToken("lab_2"));
+  EXPECT_FALSE(detail::IsRos2NameToken("lab-2"));
+  EXPECT_FALSE(detail::IsRos2NameToken("2lab"));
+  EXPECT_FALSE(detail::IsRos2NameToken(""));
 }
 
 }  // namespace

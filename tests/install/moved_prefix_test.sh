@@ -57,6 +57,12 @@ shipped=$(ls "$src/models/scenes" | sed -n 's/\.yaml$//p' | sort)
 # the wire protocol: the IDL and QoS a third-party client builds from, and their description
 cmp -s "$p/share/tactex/idl/tactex_msgs.idl" "$src/idl/tactex_msgs.idl" || fail "share/tactex/idl/tactex_msgs.idl not installed"
 cmp -s "$p/share/tactex/config/tactex_qos.xml" "$src/config/tactex_qos.xml" || fail "share/tactex/config/tactex_qos.xml not installed"
+# the ROS 2 face's wire IDL, its ROS 2 IDL and tactex_msgs as a ROS 2 package
+grep -q "struct PointCloud2_" "$p/share/tactex/idl/tactex_ros2_dds.idl" || fail "share/tactex/idl/tactex_ros2_dds.idl not installed"
+[[ -f $p/share/tactex/idl/ros2/tactex_msgs/action/Explore.idl && -f $p/share/tactex/idl/ros2/sensor_msgs/msg/PointCloud2.idl ]] \
+  || fail "the ROS 2 IDL is not installed under share/tactex/idl/ros2"
+cmp -s "$p/share/tactex/ros2/tactex_msgs/action/Explore.action" "$src/idl/ros2/tactex_msgs/action/Explore.action" \
+  || fail "share/tactex/ros2/tactex_msgs not installed"
 [[ -f $p/share/doc/tactex/PROTOCOL.md ]] || fail "share/doc/tactex/PROTOCOL.md not installed"
 "$p/bin/tactex" resources > "$tmp/resources.txt"
 cat "$tmp/resources.txt"

@@ -31,12 +31,20 @@ namespace fdds = eprosima::fastdds::dds;
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 /// fastddsgen 2.3's deserialize lets every exception but NotEnoughMemory
-/// escape into take(); this wrapper drops and counts malformed samples.
+/// escape into take(); this wrapper drops and counts malformed samples, and
+/// apart from them samples in an XCDR2 encapsulation (which Fast CDR 1.0
+/// cannot read: docs/PROTOCOL.md, data representation).
 template <class PubSubType>
 class SafePubSubType final : public PubSubType {
  public:
-  explicit SafePubSubType(std::atomic<std::uint64_t>* dropped) : dropped_(dropped) {}
+  SafePubSubType(std::atomic<std::uint64_t>* dropped, std::atomic<std::uint64_t>* xcdr2)
+      : dropped_(dropped), xcdr2_(xcdr2) {}
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    // encapsulation identifiers 0x0006..0x000b: (D_ / PL_) CDR2, BE or LE
+    if (payload->length >= 4 && payload->data[0] == 0 && payload->data[1] >= 0x06 && payload->data[1] <= 0x0b) {
+      xcdr2_->fetch_add(1);
+      return false;
+    }
     try {
       if (PubSubType::deserialize(payload, data)) return true;
     } catch (...) {
@@ -47,6 +55,7 @@ class SafePubSubType final : public PubSubType {
 
  private:
   std::atomic<std::uint64_t>* dropped_;
+  std::atomic<std::uint64_t>* xcdr2_;
 };
 
 /// Calls `fn` whenever data arrives; never throws into Fast DDS.
@@ -122,7 +131,9 @@ class Participant {
     fdds::Topic* t = TopicFor<PubSubType>(topic);
     return MakeFilteredReader(t, profile, listener, field, value, tune);
   }
-  std::uint64_t malformed() const { return malformed_.load(); }
+  /// samples dropped: malformed (including XCDR2), and of those in XCDR2
+  std::uint64_t malformed() const { return malformed_.load() + xcdr2_.load(); }
+  std::uint64_t xcdr2() const { return xcdr2_.load(); }
   bool secure() const { return secure_; }
   /// With security: the CN of the certificate a remote participant
   /// authenticated with (from its PKI-DH identity token); empty if unknown.
@@ -134,7 +145,7 @@ class Participant {
   template <class PubSubType>
   fdds::Topic* TopicFor(const std::string& topic) {
     std::lock_guard<std::mutex> lock(mutex_);
-    fdds::TypeSupport ts(new SafePubSubType<PubSubType>(&malformed_));
+    fdds::TypeSupport ts(new SafePubSubType<PubSubType>(&malformed_, &xcdr2_));
     const std::string type = ts.get_type_name();
     if (!types_.count(type)) {
       if (ts.register_type(participant_) != ReturnOk()) throw std::runtime_error("register_type " + type);
@@ -163,6 +174,7 @@ class Participant {
   std::map<std::string, fdds::TypeSupport> types_;
   std::map<std::string, fdds::Topic*> topics_;
   std::atomic<std::uint64_t> malformed_{0};
+  std::atomic<std::uint64_t> xcdr2_{0};
 };
 
 /// Resource limits of an endpoint on a keyless topic: one instance whose

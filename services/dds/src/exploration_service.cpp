@@ -25,6 +25,12 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   char hex[9];
   std::snprintf(hex, sizeof hex, "%02x%02x%02x%02x", r[0], r[1], r[2], r[3]);
   instance_ = hex;
+  if (config_.ros2_face && !detail::IsRos2NameToken(config_.service_name)) {
+    // its names are /tactex/<service>/...: ROS 2 allows letters, digits and '_' in a name token
+    config_.ros2_face = false;
+    Log("ROS 2 face off: the service name '" + config_.service_name +
+        "' is not a ROS 2 name token (letters, digits and '_', not starting with a digit)");
+  }
   if (config_.ros2_face && !config_.security_dir.empty()) {
     // ROS 2 nodes hold no certificate of the service's CA: the face would be
     // a door around DDS Security's ownership
@@ -161,11 +167,25 @@ void ExplorationService::Impl::DispatchLoop() {
       Announce();
       last_beat = Clock::now();
     }
-    {
-      std::lock_guard<std::mutex> lock(stats_mutex_);
-      stats_.malformed_samples = endpoints_->part->malformed();
-    }
+    LogDroppedSamples();
   }
+}
+
+// a peer whose samples the service cannot read learns why from the log
+void ExplorationService::Impl::LogDroppedSamples() {
+  const std::uint64_t all = endpoints_->part->malformed(), xcdr2 = endpoints_->part->xcdr2();
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.malformed_samples = all;
+  }
+  if (xcdr2 > logged_xcdr2_)
+    Log("dropped " + std::to_string(xcdr2 - logged_xcdr2_) +
+        " sample(s) written in XCDR2: tactex reads XCDR1 (plain CDR) only; set the peer writer's data "
+        "representation to XCDR1 (docs/PROTOCOL.md, data representation)");
+  if (all - xcdr2 > logged_malformed_)
+    Log("dropped " + std::to_string(all - xcdr2 - logged_malformed_) + " malformed sample(s) (not the CDR of their type)");
+  logged_xcdr2_ = xcdr2;
+  logged_malformed_ = all - xcdr2;
 }
 
 // the ROS 2 face's requests, as native goals and commands

@@ -88,6 +88,8 @@ class ExplorationService::Impl {
   std::unique_ptr<detail::GoalPublisher> publisher_;  // over endpoints_
   std::unique_ptr<detail::Ros2Face> ros2_;  // over endpoints_' participant; null when off
   void TakeRos2();
+  void LogDroppedSamples();  // dispatcher thread
+  std::uint64_t logged_xcdr2_ = 0, logged_malformed_ = 0;
 
   detail::GoalDispatcher goals_;
   std::mutex dispatch_mutex_;  // dispatch_pending_

@@ -137,6 +137,11 @@ std::mutex& MatchersMutex() {
 
 }  // namespace
 
+bool IsRos2NameToken(const std::string& s) {
+  static const std::regex kToken("[A-Za-z_][A-Za-z0-9_]*");
+  return std::regex_match(s, kToken);
+}
+
 Ros2Names::Ros2Names(const std::string& s) {
   const std::string base = "tactex/" + s;
   const std::string act = base + "/explore/_action/";
@@ -347,8 +352,15 @@ void Ros2Face::TakeSendGoals(std::vector<GoalIn>* goals) {
       if (goal.param_names().size() != goal.param_values().size())
         throw std::invalid_argument("param_names and param_values: " + std::to_string(goal.param_names().size()) +
                                     " names but " + std::to_string(goal.param_values().size()) + " values");
-      for (std::size_t i = 0; i < goal.param_names().size(); ++i)
+      // the native GoalRequest's bounds: 64 overrides, names of at most 63 characters
+      if (goal.param_names().size() > 64)
+        throw std::invalid_argument("param_names: at most 64 overrides, " + std::to_string(goal.param_names().size()) +
+                                    " given");
+      for (std::size_t i = 0; i < goal.param_names().size(); ++i) {
+        if (goal.param_names()[i].size() > 63)
+          throw std::invalid_argument("param_names[" + std::to_string(i) + "]: longer than 63 characters");
         spec.params.emplace_back(goal.param_names()[i], goal.param_values()[i]);
+      }
       spec.max_steps = goal.max_steps();
     } catch (const std::exception& e) {
       why = e.what();

@@ -33,6 +33,10 @@
 
 namespace tactex::dds::detail {
 
+/// A ROS 2 name token: [A-Za-z_][A-Za-z0-9_]*, what a service name must be
+/// for the face (its names are /tactex/<service>/...).
+bool IsRos2NameToken(const std::string& s);
+
 /// The DDS names of the face for service `service` (ROS 2 name mapping:
 /// topic /x -> rt/x, service /s -> rq/sRequest and rr/sReply).
 struct Ros2Names {
