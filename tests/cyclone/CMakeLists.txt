@@ -22,9 +22,14 @@ target_compile_options(tactex_cyclone_client PRIVATE -Wno-missing-field-initiali
 
 set(_driver ${CMAKE_CURRENT_SOURCE_DIR}/run_vendor_test.py)
 set(_workdir ${CMAKE_CURRENT_BINARY_DIR}/vendor_runs)
+# ros2: a longer goal, so the cloud compared point for point is not a handful
+set(_steps_native 300)
+set(_steps_xcdr2 300)
+set(_steps_ros2 2500)
 foreach(mode native xcdr2 ros2)
   add_test(NAME vendor.cyclone_${mode}
-           COMMAND ${TACTEX_SYSTEM_PYTHON} ${_driver} --mode ${mode} --client $<TARGET_FILE:tactex_cyclone_client>
-                   --server $<TARGET_FILE:tactex-server> --workdir ${_workdir})
+           COMMAND ${TACTEX_SYSTEM_PYTHON} ${_driver} --mode ${mode} --steps ${_steps_${mode}}
+                   --client $<TARGET_FILE:tactex_cyclone_client>
+                   --server $<TARGET_FILE:tactex-server> --cli $<TARGET_FILE:tactex> --workdir ${_workdir})
   set_tests_properties(vendor.cyclone_${mode} PROPERTIES LABELS "dds;vendor" TIMEOUT 120)
 endforeach()

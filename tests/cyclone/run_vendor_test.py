@@ -9,7 +9,9 @@ native: a goal over the native protocol through to its Result; then the
         reader saw (the dispose, or only the writer's end).
 xcdr2:  a goal writer offering XCDR2 only: never answered (and why).
 ros2:   the ROS 2 face (send_goal, feedback, get_result, PointCloud2 against
-        the goal's native Result).
+        the goal's native Result); then the server restarts on its state dir
+        and `tactex fetch` writes the goal's cloud.pcd, which must hold the
+        same points as the last PointCloud2.
 Exit 0 pass, 1 fail.
 """
 import argparse
@@ -36,6 +38,7 @@ def main():
     ap.add_argument("--client", required=True)
     ap.add_argument("--server", required=True)
     ap.add_argument("--workdir", required=True)
+    ap.add_argument("--cli", default="", help="the tactex CLI (ros2: fetch the goal's cloud.pcd)")
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--keep", action="store_true", help="keep the logs of a passing run")
     a = ap.parse_args()
@@ -57,24 +60,17 @@ def main():
     env.pop("CYCLONEDDS_URI", None)  # the client configures Cyclone itself
 
     server_log = os.path.join(run, "server.log")
-    args = [a.server, "--backend", "stub", "--backend-options", "{time_scale: 0}", "--domain", str(domain),
+    server_args = [a.server, "--backend", "stub", "--backend-options", "{time_scale: 0}", "--domain", str(domain),
             "--name", name, "--state-dir", os.path.join(run, "state"), "--isolation", "thread"]
-    print("[driver] " + " ".join(args), flush=True)
-    with open(server_log, "w") as log:
-        server = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, env=env)
+    server, why = start_server(server_args, server_log, env)
+    if not server:
+        return fail(why)
     try:
-        end = time.monotonic() + SERVER_START_S
-        while time.monotonic() < end:
-            if "serving on domain" in open(server_log).read():
-                break
-            if server.poll() is not None:
-                return fail(f"server exited {server.returncode}:\n" + open(server_log).read())
-            time.sleep(0.05)
-        else:
-            return fail("server did not start:\n" + open(server_log).read())
 
         cmd = [a.client, a.mode, "--domain", str(domain), "--service", name, "--steps", str(a.steps),
                "--server-pid", str(server.pid), "--timeout", "60", "--trace", os.path.join(run, "cyclone.log")]
+        if a.mode == "ros2":
+            cmd += ["--dump-cloud", os.path.join(run, "pointcloud2.txt")]
         if a.mode == "native":
             # what is true of Cyclone 0.10 against Fast DDS 2.9.1 (see cyclone_report.md):
             # the dispose of ServiceInfo (a key hash that is an MD5) is not decoded
@@ -110,7 +106,7 @@ def main():
                 server.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 return fail("server still running 20 s after SIGINT")
-        stats = server_stats(open(server_log).read())
+        stats = server_stats(open(server_log).read())  # the first run's stop
         print(f"[driver] server's goal counters: {stats}", flush=True)
         if a.mode == "native":
             # the goal arrived once; Cyclone's unregister of the goal instance
@@ -138,6 +134,8 @@ def main():
                 rc = fail(f"unmatched XCDR2 writer, yet {stats.get('malformed')} malformed samples at the service")
             if m and m.group(1) != "0" and stats.get("malformed", 0) < 1:
                 rc = fail("a matched XCDR2 writer's sample was not counted malformed (PROTOCOL.md)")
+        if a.mode == "ros2" and rc == 0:
+            rc = compare_with_fetched_pcd(a, run, server_args, env, out, domain, name)
         if rc == 0 and not a.keep:
             shutil.rmtree(run, ignore_errors=True)
             print("[driver] PASS", flush=True)
@@ -152,6 +150,84 @@ def main():
             except subprocess.TimeoutExpired:
                 server.kill()
                 server.wait()
+
+
+def start_server(args, log_path, env):
+    """(process, "") once it serves, or (None, why)."""
+    print("[driver] " + " ".join(args), flush=True)
+    start = os.path.getsize(log_path) if os.path.exists(log_path) else 0  # this run's lines only
+    with open(log_path, "a") as log:
+        server = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, env=env)
+    end = time.monotonic() + SERVER_START_S
+    while time.monotonic() < end:
+        if "serving on domain" in open(log_path).read()[start:]:
+            return server, ""
+        if server.poll() is not None:
+            return None, f"server exited {server.returncode}:\n" + open(log_path).read()
+        time.sleep(0.05)
+    server.kill()
+    server.wait()
+    return None, "server did not start:\n" + open(log_path).read()
+
+
+def read_pcd(path):
+    """(x, y, z, pad, step) per point of a tactex cloud.pcd (PCL binary:
+    x y z label normal_x normal_y normal_z curvature; label = pad + 1,
+    curvature = step)."""
+    import struct
+    data = open(path, "rb").read()
+    head_end = data.index(b"DATA binary\n") + len(b"DATA binary\n")
+    header = dict(line.split(" ", 1) for line in data[:head_end].decode().splitlines() if line and line[0] != "#")
+    fields = header["FIELDS"].split()
+    types = header["TYPE"].split()
+    n = int(header["POINTS"])
+    fmt = "<" + "".join("I" if t == "U" else "f" for t in types)
+    size = struct.calcsize(fmt)
+    out = []
+    for i in range(n):
+        v = dict(zip(fields, struct.unpack_from(fmt, data, head_end + i * size)))
+        out.append((v["x"], v["y"], v["z"], int(v["label"]) - 1, int(v["curvature"])))
+    return out
+
+
+def compare_with_fetched_pcd(a, run, server_args, env, client_out, domain, name):
+    """The goal's cloud.pcd (written by `tactex fetch` from the restarted
+    service's stored result) against the Cyclone client's decoded PointCloud2."""
+    import struct
+    m = re.search(r"RESULT ros2_goal_id=([0-9a-f-]{36})", client_out)
+    if not m or not a.cli:
+        return fail("no goal id from the client, or no --cli to fetch with")
+    server, why = start_server(server_args, os.path.join(run, "server.log"), env)
+    if not server:
+        return fail(why)
+    try:
+        out_dir = os.path.join(run, "fetch")
+        cmd = [a.cli, "fetch", m.group(1), "--domain", str(domain), "--service", name, "--out", out_dir]
+        print("[driver] " + " ".join(cmd), flush=True)
+        f = subprocess.run(cmd, env=env, timeout=60, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if f.returncode != 0:
+            return fail(f"tactex fetch exited {f.returncode}:\n{f.stdout}")
+        pcd = read_pcd(os.path.join(out_dir, "cloud.pcd"))
+        f32 = lambda v: struct.unpack("<f", struct.pack("<f", float(v)))[0]
+        pc2 = []
+        for line in open(os.path.join(run, "pointcloud2.txt")):
+            x, y, z, pad, step = line.split()
+            pc2.append((f32(x), f32(y), f32(z), int(pad), int(step)))
+        print(f"[driver] cloud.pcd: {len(pcd)} points; last PointCloud2: {len(pc2)} points", flush=True)
+        if len(pcd) != len(pc2) or not pcd:
+            return fail("cloud.pcd and the PointCloud2 differ in size (or are empty)")
+        for i, (p, q) in enumerate(zip(pcd, pc2)):
+            if p != q:
+                return fail(f"point {i} differs: cloud.pcd {p}, PointCloud2 {q}")
+        print("[driver] the last PointCloud2 holds cloud.pcd's points, in order (float32 equality)", flush=True)
+        return 0
+    finally:
+        server.send_signal(signal.SIGINT)
+        try:
+            server.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
 
 
 def server_stats(log):

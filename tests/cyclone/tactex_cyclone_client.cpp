@@ -85,6 +85,7 @@ struct Options {
   std::string client_id;
   int steps = 300;
   pid_t server_pid = 0;
+  std::string dump_cloud;  ///< ros2: the last PointCloud2's points, one "x y z pad step" line each
   double timeout_s = 60;
   std::string expect_dispose = "any";
   std::string trace;  // Cyclone trace file (empty: none)
@@ -948,6 +949,19 @@ int RunRos2(const Options& o) {
   };
   compare(orig, "the ROS goal's native Result");
   compare(fetched, "the fetched native Result");
+  // the decoded cloud for the driver, which compares it with `tactex fetch`'s cloud.pcd
+  if (!o.dump_cloud.empty()) {
+    std::FILE* f = std::fopen(o.dump_cloud.c_str(), "w");
+    if (!f) Die("cannot write --dump-cloud", -1);
+    for (uint32_t i = 0; i < c.width; ++i)
+      std::fprintf(f, "%.9g %.9g %.9g %d %d\n", c.F(i, "x"), c.F(i, "y"), c.F(i, "z"), has_pad ? c.I(i, "pad") : -1,
+                   has_step ? c.I(i, "step") : -1);
+    std::fclose(f);
+    char uuid[37];
+    std::snprintf(uuid, sizeof uuid, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", id[0], id[1],
+                  id[2], id[3], id[4], id[5], id[6], id[7], id[8], id[9], id[10], id[11], id[12], id[13], id[14], id[15]);
+    Log("RESULT ros2_goal_id=%s", uuid);
+  }
   WatchDisposal(n, service, o);
   return failures ? 1 : 0;
 }
@@ -956,7 +970,8 @@ int RunRos2(const Options& o) {
 int Usage() {
   std::fprintf(stderr,
                "usage: tactex_cyclone_client native|xcdr2|ros2 --domain D --service S [--client-id ID] [--steps N]\n"
-               "       [--server-pid P] [--timeout S] [--expect-dispose disposed|no_writers|any] [--trace FILE]\n");
+               "       [--server-pid P] [--timeout S] [--expect-dispose disposed|no_writers|any] [--trace FILE]\n"
+               "       [--dump-cloud FILE]\n");
   return 2;
 }
 
@@ -981,6 +996,7 @@ int main(int argc, char** argv) {
     else if (a == "--expect-dispose") o.expect_dispose = val();
     else if (a == "--trace") o.trace = val();
     else if (a == "--no-unregister") o.unregister = false;
+    else if (a == "--dump-cloud") o.dump_cloud = val();
     else return Usage();
   }
   if (o.domain < 0 || o.domain > 232 || o.service.empty()) return Usage();
