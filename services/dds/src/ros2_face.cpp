@@ -286,6 +286,18 @@ void Ros2Face::Take(std::vector<GoalIn>* goals, std::vector<CommandIn>* commands
       ++it;
     }
   }
+  // a goal the dispatcher never answered (no status within kReplyMatchWait
+  // of its arrival): refused, so its client does not wait forever
+  for (auto it = goals_.begin(); it != goals_.end();) {
+    Goal& g = *it->second;
+    if (g.ros && g.send_goal && !g.seen_status && now - g.send_goal->since > 2 * kReplyMatchWait) {
+      if (log_) log_("ROS 2 goal " + ToString(g.id) + " got no status from the service: refused");
+      ReplySendGoal(*g.send_goal, false, nullptr);
+      it = goals_.erase(it);
+    } else {
+      ++it;
+    }
+  }
   // ended goals leave after the retention time, or when too many
   bool removed = false;
   std::size_t ended = 0;
