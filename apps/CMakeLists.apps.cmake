@@ -34,7 +34,7 @@ if(TARGET tactex_dds)
 
   if(TACTEX_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tactex_bench_dds.cpp)
     add_executable(tactex_bench_dds ${CMAKE_CURRENT_SOURCE_DIR}/tactex_bench_dds.cpp)
-    target_link_libraries(tactex_bench_dds PRIVATE tactex::dds tactex::idl Threads::Threads)
+    target_link_libraries(tactex_bench_dds PRIVATE tactex::dds tactex::idl tactex::ros2_idl Threads::Threads)
     target_include_directories(tactex_bench_dds PRIVATE ${CMAKE_SOURCE_DIR}/services/dds/src)
     add_executable(tactex_bench_throughput ${CMAKE_CURRENT_SOURCE_DIR}/tactex_bench_throughput.cpp)
     target_link_libraries(tactex_bench_throughput PRIVATE tactex::dds tactex::scenes Threads::Threads)

@@ -23,6 +23,8 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "dds_participant.hpp"
+#include "ros2_face.hpp"
+#include "tactex_ros2_ddsPubSubTypes.h"
 #include "idl_conversion.hpp"
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
@@ -247,9 +249,72 @@ void StalledSubscriber(int domain, double interval_ms) {
               extra_run.wall_time_s, stalled_run.wall_time_s, after_run.wall_time_s);
 }
 
+// What the ROS 2 face costs the control loop (stub, unpaced: the step is
+// cheapest there, so a per-step cost shows most): the face off, on with no
+// ROS 2 reader, on with an RViz-like reader set (/joint_states, contacts,
+// feedback, status), and on with a stalled reader on /joint_states and
+// contacts. Goals go through the native client (the face follows them).
+void Ros2FaceCost(int domain, int repeats) {
+  using tdds::detail::Participant;
+  const int steps = 5000;
+  auto measure = [&](bool face, const char* readers, double joints_interval_ms = 0.0) {
+    const std::string name = std::string("bench_ros2_") + (face ? "on_" : "off_") + readers +
+                             std::to_string(static_cast<int>(joints_interval_ms));
+    tdds::ServiceConfig cfg = Config(domain, name, "time_scale: 0");
+    cfg.ros2_face = face;
+    cfg.ros2_joint_states_min_interval_ms = joints_interval_ms;
+    cfg.goal_isolation = "thread";
+    tdds::ExplorationService service(cfg);
+    service.Start();
+    tdds::ExplorationClient client({domain, name, "", ""});
+    client.WaitForService(20s);
+    Participant ros(domain, tdds::DefaultQosProfileFile(), "ros2-subscriber");
+    const tdds::detail::Ros2Names n(name);
+    namespace sm = sensor_msgs::msg::dds_;
+    auto stall = [](fdds::DataReaderQos& q) {
+      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      q.resource_limits().max_samples = q.resource_limits().max_instances = 1;
+      q.resource_limits().max_samples_per_instance = 1;
+    };
+    std::vector<fdds::DataReader*> rs;
+    if (std::string(readers) == "rviz") {
+      rs.push_back(ros.Reader<sm::JointState_PubSubType>(n.joint_states, "ros2_topic_reader", nullptr));
+      rs.push_back(ros.Reader<sm::PointCloud2_PubSubType>(n.contacts, "ros2_topic_reader", nullptr));
+      rs.push_back(ros.Reader<tactex_msgs::action::dds_::Explore_FeedbackMessage_PubSubType>(
+          n.feedback, "ros2_topic_reader", nullptr));
+      rs.push_back(
+          ros.Reader<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(n.status, "ros2_status_reader", nullptr));
+    } else if (std::string(readers) == "stalled") {
+      rs.push_back(ros.Reader<sm::JointState_PubSubType>(n.joint_states, "ros2_topic_reader", nullptr, stall));
+      rs.push_back(ros.Reader<sm::PointCloud2_PubSubType>(n.contacts, "ros2_topic_reader", nullptr, stall));
+    }
+    std::this_thread::sleep_for(1s);  // discovery
+    auto run = [&] {
+      const auto id = client.SendGoal(Sphere(steps));
+      return client.WaitForResult(id, 600s).value_or(tdds::GoalResult{});
+    };
+    run();  // warm-up
+    std::vector<double> step_us, wall_s;
+    for (int i = 0; i < repeats; ++i) {
+      const tdds::GoalResult r = run();
+      step_us.push_back(r.loop_step_mean_us);
+      wall_s.push_back(r.wall_time_s);
+    }
+    std::printf("ROS 2 face %-3s, readers %-7s, joint states every %4.1f ms (0: period): control-loop step mean over "
+                "%d goals of %d steps: median %.1f us (min %.1f, max %.1f); goal wall time median %.3f s\n",
+                face ? "on" : "off", readers, joints_interval_ms, repeats, steps, Pct(step_us, 0.5), Pct(step_us, 0.0),
+                Pct(step_us, 1.0), Pct(wall_s, 0.5));
+  };
+  measure(false, "none");
+  measure(true, "none");
+  measure(true, "rviz");
+  measure(true, "stalled");
+  measure(true, "rviz", 10.0);
+}
+
 }  // namespace
 
-// tactex_bench_dds [latency] [result] [result-cold] [stall]: the named parts
+// tactex_bench_dds [latency] [result] [result-cold] [stall] [ros2]: the named parts
 // only (default all but result-cold, the result without the warm reserve);
 // `result-reader DOMAIN` is the result part's reader process (started by it)
 int main(int argc, char** argv) {
@@ -270,6 +335,7 @@ int main(int argc, char** argv) {
   if (want("latency")) ProgressLatency(domain);
   if (want("result")) BigResult(domain, argv[0], true);
   if (argc >= 2 && want("result-cold")) BigResult(domain, argv[0], false);
+  if (argc >= 2 && want("ros2")) Ros2FaceCost(domain, 7);
   if (want("stall")) {
     StalledSubscriber(domain, 0.0);  // every step on the wire (before progress_min_interval_ms)
     StalledSubscriber(domain, tdds::ServiceConfig{}.progress_min_interval_ms);

@@ -21,6 +21,7 @@ max_attractive_sources: 20000
 max_object_extent: 2.0        # [m]
 control_period_s: 0.04        # T [s]
 ros2_face: true               # ROS 2 face: Explore action, PointCloud2 contacts, /joint_states (docs/PROTOCOL.md)
+ros2_joint_states_min_interval_ms: 0   # /joint_states at most once per interval (0: every control period)
 evaluate_quality: true        # coverage / error against the simulation's ground truth
 result_warm_reserve_mb: 8     # resident heap kept for the next result's payload (0: off); docs/BENCHMARKS.md
 progress_min_interval_ms: 2   # live progress at most once per interval (0: every step); the result keeps every row

@@ -375,6 +375,45 @@ TEST(Ros2Face, CancelRefusalAndUnknownGoalsAnswerAsActionMsgsSays) {
   EXPECT_TRUE(again->goals_canceling().empty());
 }
 
+TEST(Ros2Face, JointStatesFollowTheirMinimumIntervalAndABadIntervalIsRefused) {
+  ServiceConfig cfg = RosConfig();
+  cfg.goal_isolation = "thread";
+  cfg.ros2_joint_states_min_interval_ms = 50.0;
+  ExplorationService service(cfg);
+  service.Start();
+  detail::Participant ros(cfg.domain_id, DefaultQosProfileFile(), "ros2-node");
+  Action a(ros, cfg.service_name);
+  fdds::DataReader* joints = ros.Reader<sm::JointState_PubSubType>(
+      Topic("/joint_states"), "ros2_topic_reader", nullptr, [](fdds::DataReaderQos& q) {
+        q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+        q.resource_limits().max_samples = q.resource_limits().max_samples_per_instance = 100000;
+      });
+  ASSERT_TRUE(Eventually([&] { return a.Ready() && detail::MatchedWriters(joints) > 0; }));
+  const GoalId id = NewGoalId();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(a.send.Wait(a.send.Send(SphereRequest(id, 3000))).value_or(ta::Explore_SendGoal_Response_{}).accepted());
+  ta::Explore_GetResult_Request_ gr;
+  gr.goal_id().uuid(id);
+  ASSERT_TRUE(a.result.Wait(a.result.Send(gr)).has_value());
+  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::size_t n = 0;
+  Eventually([&] {
+    n += TakeAll<sm::JointState_>(joints).size();
+    return false;
+  }, 500ms);
+  EXPECT_GE(n, 1u);
+  EXPECT_LE(static_cast<double>(n), wall_ms / 50.0 + 1.0) << "3000 periods in " << wall_ms << " ms";
+
+  ServiceConfig bad = RosConfig();
+  bad.ros2_joint_states_min_interval_ms = -1.0;
+  try {
+    bad.Validate();
+    ADD_FAILURE() << "a negative interval was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ros2_joint_states_min_interval_ms"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Ros2Face, IsOffForAServiceNameThatIsNoRos2NameAndSaysWhy) {
   ServiceConfig cfg = MakeConfig("stub");  // "svc-<pid>-<n>": '-' is not allowed in ROS 2 names
   cfg.goal_isolation = "thread";

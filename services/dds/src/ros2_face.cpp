@@ -663,6 +663,11 @@ void Ros2Face::OnJoints(const GoalId& id, const hal::JointState& js) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (!followed_ || *followed_ != id) return;
+    const auto now = Clock::now();
+    if (config_.ros2_joint_states_min_interval_ms > 0.0 &&
+        now - last_joints_ < std::chrono::duration<double, std::milli>(config_.ros2_joint_states_min_interval_ms))
+      return;
+    last_joints_ = now;
   }
   if (js.position.size() != static_cast<long>(joint_names_.size())) return;
   sm::JointState_ m;

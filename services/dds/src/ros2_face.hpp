@@ -119,6 +119,7 @@ class Ros2Face final : public GoalTap {
   std::map<GoalId, std::unique_ptr<Goal>> goals_;
   std::deque<GoalId> running_;  // in start order; front: followed
   std::optional<GoalId> followed_;
+  Clock::time_point last_joints_{};  // the last /joint_states written
   Secret secret_;  // the face's own client secret: its goals' cancel tokens
   // replies waiting for their client's reply reader to match our reply
   // writer (rmw_fastrtps servers wait for it too): sent on match, dropped

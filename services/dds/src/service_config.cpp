@@ -46,6 +46,9 @@ void ServiceConfig::Validate() const {
   Range(std::isfinite(progress_min_interval_ms) && progress_min_interval_ms >= 0.0 &&
             progress_min_interval_ms <= 1000.0,
         "progress_min_interval_ms", "in [0, 1000] ms");
+  Range(std::isfinite(ros2_joint_states_min_interval_ms) && ros2_joint_states_min_interval_ms >= 0.0 &&
+            ros2_joint_states_min_interval_ms <= 1000.0,
+        "ros2_joint_states_min_interval_ms", "in [0, 1000] ms");
   Range(result_warm_reserve_mb >= 0 && result_warm_reserve_mb <= 1024, "result_warm_reserve_mb", "in [0, 1024] MiB");
   Range(goal_isolation == "process" || goal_isolation == "thread", "goal_isolation", "'process' or 'thread'");
   Range(client_lost_policy == "cancel" || client_lost_policy == "keep", "client_lost_policy", "'cancel' or 'keep'");
@@ -94,6 +97,7 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "control_period_s") c.control_period_s = v.as<double>();
       else if (key == "evaluate_quality") c.evaluate_quality = v.as<bool>();
       else if (key == "ros2_face") c.ros2_face = v.as<bool>();
+      else if (key == "ros2_joint_states_min_interval_ms") c.ros2_joint_states_min_interval_ms = v.as<double>();
       else if (key == "result_warm_reserve_mb") c.result_warm_reserve_mb = v.as<int>();
       else if (key == "progress_min_interval_ms") c.progress_min_interval_ms = v.as<double>();
       else if (key == "goal_isolation") c.goal_isolation = v.as<std::string>();
@@ -137,6 +141,7 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "control_period_s" << YAML::Value << c.control_period_s;
   out << YAML::Key << "evaluate_quality" << YAML::Value << c.evaluate_quality;
   out << YAML::Key << "ros2_face" << YAML::Value << c.ros2_face;
+  out << YAML::Key << "ros2_joint_states_min_interval_ms" << YAML::Value << c.ros2_joint_states_min_interval_ms;
   out << YAML::Key << "result_warm_reserve_mb" << YAML::Value << c.result_warm_reserve_mb;
   out << YAML::Key << "progress_min_interval_ms" << YAML::Value << c.progress_min_interval_ms;
   out << YAML::Key << "goal_isolation" << YAML::Value << c.goal_isolation;

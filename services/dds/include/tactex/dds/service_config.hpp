@@ -29,6 +29,9 @@ struct ServiceConfig {
   /// contact cloud as PointCloud2, /joint_states, reconfiguration events; off
   /// with DDS Security (ROS 2 nodes have no tactex certificates)
   bool ros2_face = true;
+  /// /joint_states at most once per interval [ms] of wall time (0: every
+  /// control period); for simulations far faster than real time
+  double ros2_joint_states_min_interval_ms = 0.0;
   /// Live progress of a goal goes on the wire at most once per this interval
   /// [ms], 0..1000, 0 = every step; the first and the last step always go,
   /// and the result keeps every step's row. At the paper's 40 ms period every
