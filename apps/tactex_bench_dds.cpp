@@ -60,6 +60,13 @@ tdds::ServiceConfig Config(int domain, const std::string& name, const std::strin
   return c;
 }
 
+tdds::ClientConfig ClientOf(int domain, const std::string& service) {
+  tdds::ClientConfig c;
+  c.domain_id = domain;
+  c.service_name = service;
+  return c;
+}
+
 tdds::GoalSpec Sphere(int steps) {
   tdds::GoalSpec g;
   hal::ObjectSpec o;
@@ -81,7 +88,7 @@ void ProgressLatency(int domain) {
     std::lock_guard<std::mutex> l(m);
     lat_us.push_back(us);
   };
-  tdds::ExplorationClient client({domain, "bench-latency", "", ""}, cb);
+  tdds::ExplorationClient client(ClientOf(domain, "bench-latency"), cb);
   client.WaitForService(20s);
   const auto id = client.SendGoal(Sphere(2000));
   client.WaitForEnd(id, 600s);
@@ -206,7 +213,7 @@ void StalledSubscriber(int domain, double interval_ms) {
   cfg.progress_min_interval_ms = interval_ms;
   tdds::ExplorationService service(cfg);
   service.Start();
-  tdds::ExplorationClient client({domain, name, "", ""});
+  tdds::ExplorationClient client(ClientOf(domain, name));
   client.WaitForService(20s);
   auto run = [&] {
     const auto id = client.SendGoal(Sphere(1500));
@@ -266,7 +273,7 @@ void Ros2FaceCost(int domain, int repeats) {
     cfg.goal_isolation = "thread";
     tdds::ExplorationService service(cfg);
     service.Start();
-    tdds::ExplorationClient client({domain, name, "", ""});
+    tdds::ExplorationClient client(ClientOf(domain, name));
     client.WaitForService(20s);
     Participant ros(domain, tdds::DefaultQosProfileFile(), "ros2-subscriber");
     const tdds::detail::Ros2Names n(name);

@@ -253,6 +253,7 @@ struct Native {
   std::map<dds_instance_handle_t, Instance> instances;
   std::map<dds_instance_handle_t, std::vector<std::string>> state_log;  // instance states seen, in order
   int invalid_samples = 0;
+  std::map<dds_instance_handle_t, Clock::time_point> stopping;  // when its serving=false sample came
 
   void PollServices() {
     TakeAll<tactex_msg_ServiceInfo>(services_rd, [&](const tactex_msg_ServiceInfo& s, const dds_sample_info_t& si) {
@@ -266,6 +267,11 @@ struct Native {
       if (!si.valid_data) {
         ++invalid_samples;
         return;
+      }
+      if (!s.serving && !stopping.count(si.instance_handle)) {
+        stopping[si.instance_handle] = Clock::now();
+        Log("ServiceInfo instance %llx: serving false (its last announcement)",
+            static_cast<unsigned long long>(si.instance_handle));
       }
       Instance& i = instances[si.instance_handle];
       if (i.instance.empty())
@@ -412,6 +418,13 @@ int WatchDisposal(Native& n, const Native::Instance& inst, const Options& o) {
   Log("RESULT serviceinfo_final=%s", final_state.empty() ? "ALIVE" : final_state.c_str());
   Log("RESULT serviceinfo_instances=%zu", n.state_log.size());
   Log("RESULT serviceinfo_not_alive_after_s=%.3f", not_alive_s);
+  // what every vendor decodes: the last announcement says serving false
+  const bool stopped = n.stopping.count(h) > 0;
+  const double stopped_s = stopped ? std::chrono::duration<double>(n.stopping[h] - t_int).count() : -1.0;
+  Log("RESULT serviceinfo_serving_false=%d after_s=%.3f", stopped ? 1 : 0, stopped_s);
+  Check(stopped, "the service's last ServiceInfo (serving false) arrived after SIGINT");
+  Check(!stopped || not_alive_s < 0 || stopped_s <= not_alive_s,
+        "it came before the instance went not alive (%.3f s against %.3f s)", stopped_s, not_alive_s);
   if (o.expect_dispose == "disposed")
     Check(saw_disposed, "Cyclone saw the ServiceInfo instance NOT_ALIVE_DISPOSED after SIGINT (states: %s)", seq.c_str());
   else if (o.expect_dispose == "no_writers")

@@ -278,7 +278,7 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
       Instance& inst = instances_[m.instance().to_string()];
       inst.desc = detail::FromIdl(m);
       inst.handle = info.instance_handle;
-      inst.disposed = false;
+      inst.disposed = !m.serving();  // its last announcement: stopping cleanly
       inst.heard = Clock::now();
       inst.sent_since = 0;
     }
@@ -563,7 +563,8 @@ std::vector<ServiceDescription> ExplorationClient::ListServices(int domain_id, D
   while (r->take_next_sample(&m, &info) != detail::ReturnCode_t::RETCODE_NO_DATA) {
     if (info.valid_data && info.instance_state == fdds::ALIVE_INSTANCE_STATE) {
       const auto key = std::make_pair(m.name().to_string(), m.instance().to_string());
-      found[key] = detail::FromIdl(m);
+      if (m.serving()) found[key] = detail::FromIdl(m);
+      else found.erase(key);  // stopping
       handles[info.instance_handle] = key;
     } else if (!info.valid_data) {  // a disposal: the instance stopped
       auto h = handles.find(info.instance_handle);

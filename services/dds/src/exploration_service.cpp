@@ -126,7 +126,9 @@ void ExplorationService::Impl::Stop() {
   publisher_->Notify();
   if (publish_thread_.joinable()) publish_thread_.join();
   // give reliable readers the final statuses and results, withdraw the announcement
-  endpoints_->Close(config_.service_name, instance_);
+  ServiceDescription last = Describe();
+  last.serving = false;
+  endpoints_->Close(detail::ToIdl(last));
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     stats_.malformed_samples = endpoints_->part->malformed();
@@ -391,6 +393,11 @@ void ExplorationService::Impl::SweepRetention() {
 }
 
 void ExplorationService::Impl::Announce() {
+  msg::ServiceInfo info = detail::ToIdl(Describe());
+  endpoints_->service->write(&info);
+}
+
+ServiceDescription ExplorationService::Impl::Describe() {
   ServiceDescription d;
   d.name = config_.service_name;
   d.instance = instance_;
@@ -402,8 +409,7 @@ void ExplorationService::Impl::Announce() {
   const detail::GoalDispatcher::Load load = goals_.load();
   d.running = load.running;
   d.queued = load.queued;
-  msg::ServiceInfo info = detail::ToIdl(d);
-  endpoints_->service->write(&info);
+  return d;
 }
 
 

@@ -72,6 +72,7 @@ class ExplorationService::Impl {
   void ReapAndStart();
   void SweepRetention();
   void Announce();
+  ServiceDescription Describe();  // this instance now
   // publisher thread
   void PublishLoop();
   /// rec's outbox out; true when its result went out and the goal ended

@@ -353,6 +353,7 @@ msg::ServiceInfo ToIdl(const ServiceDescription& d) {
   m.max_queued_goals(d.max_queued_goals);
   m.running(d.running);
   m.queued(d.queued);
+  m.serving(d.serving);
   return m;
 }
 
@@ -367,6 +368,7 @@ ServiceDescription FromIdl(const msg::ServiceInfo& m) {
   d.max_queued_goals = m.max_queued_goals();
   d.running = m.running();
   d.queued = m.queued();
+  d.serving = m.serving();
   return d;
 }
 

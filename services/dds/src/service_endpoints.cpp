@@ -35,13 +35,14 @@ ServiceEndpoints::ServiceEndpoints(const ServiceConfig& config, std::function<vo
                                                      });
 }
 
-void ServiceEndpoints::Close(const std::string& service_name, const std::string& instance) {
+void ServiceEndpoints::Close(const msg::ServiceInfo& last) {
   const eprosima::fastrtps::Duration_t flush(3, 0);
   status->wait_for_acknowledgments(flush);
   result->wait_for_acknowledgments(flush);
-  msg::ServiceInfo info;
-  info.name(service_name);
-  info.instance(instance);
+  msg::ServiceInfo info = last;
+  info.serving(false);
+  service->write(&info);
+  service->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   service->dispose(&info, fdds::HANDLE_NIL);
   service->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
 }

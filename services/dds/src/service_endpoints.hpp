@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dds_participant.hpp"
+#include "tactex_msgs.h"
 #include "tactex/dds/service_config.hpp"
 
 namespace tactex::dds::detail {
@@ -18,8 +19,9 @@ struct ServiceEndpoints {
   ServiceEndpoints(const ServiceEndpoints&) = delete;
   ServiceEndpoints& operator=(const ServiceEndpoints&) = delete;
   /// gives reliable readers up to 3 s for the last statuses and results, then
-  /// withdraws `instance`'s announcement
-  void Close(const std::string& service, const std::string& instance);
+  /// announces `last` (serving false: what every vendor's reader decodes) and
+  /// disposes its instance
+  void Close(const msg::ServiceInfo& last);
 
   std::unique_ptr<Participant> part;
   eprosima::fastdds::dds::DataWriter *status = nullptr, *progress = nullptr, *cloud = nullptr, *events = nullptr,

@@ -108,6 +108,7 @@ struct ServiceDescription {
   std::string backend, host;
   int pid = 0;
   int max_concurrent_goals = 0, max_queued_goals = 0, running = 0, queued = 0;
+  bool serving = true;  ///< false: the instance is stopping (its last announcement)
 };
 
 }  // namespace tactex::dds
