@@ -69,13 +69,16 @@ struct BinaryTest {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }
-  /// a server a failed assertion left running is killed with the test
+  /// a server a failed assertion left running is killed with the test; the
+  /// folder stays for a failed test (its logs), else it goes
   ~BinaryTest() {
     for (pid_t p : *servers)
       if (kill(p, 0) == 0 && waitpid(p, nullptr, WNOHANG) == 0) {
         kill(p, SIGKILL);
         waitpid(p, nullptr, 0);
       }
+    std::error_code ec;
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir, ec);
   }
   BinaryTest(const BinaryTest&) = delete;
   BinaryTest& operator=(const BinaryTest&) = delete;

@@ -108,6 +108,7 @@ TEST(Soak, AThousandStubGoalsEachGetAnEndAndAResultWithBoundedServerMemory) {
   int status = 0;
   waitpid(server, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(log);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);  // a failed run keeps its logs
 }
 
 }  // namespace
