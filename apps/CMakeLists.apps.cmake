@@ -4,14 +4,15 @@ if(TARGET tactex_dds)
   find_package(nlohmann_json 3 REQUIRED)
 
   add_executable(tactex-server ${CMAKE_CURRENT_SOURCE_DIR}/tactex_server.cpp)
-  target_link_libraries(tactex-server PRIVATE tactex::dds Threads::Threads)
+  target_link_libraries(tactex-server PRIVATE tactex::dds tactex_version Threads::Threads)
 
   add_executable(tactex
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_outputs.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_params.cpp)
-  target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
+  target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes tactex_version nlohmann_json::nlohmann_json yaml-cpp
+                                     Threads::Threads)
   # `tactex params --backend-params sim` lists the sim options (header only: no ODE linked)
   if(TARGET tactex_sim_core)
     target_include_directories(tactex PRIVATE ${CMAKE_SOURCE_DIR}/sim_backend/src)

@@ -7,10 +7,15 @@
 
 #include "tactex/hal/hardware_handle.hpp"
 #include "tactex/hal/resources.hpp"
+#include "tactex_version.hpp"
 
 using namespace tactex::hal;
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::printf("%s\n", tactex::VersionLine("tactex-hal-demo").c_str());
+    return 0;
+  }
   const std::string backend = argc > 2 ? argv[2] : "stub";
   try {
     const std::string urdf = argc > 1 ? argv[1] : FindResource(ResourceKind::kModel, "tactex_hand.urdf");

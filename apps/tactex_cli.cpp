@@ -17,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tactex_version.hpp"
+#include "tactex/hal/mesh_file.hpp"
 #include "tactex/dds/exploration_client.hpp"
 #include "tactex/dds/exploration_service.hpp"
 #include "tactex/exploration/param_overrides.hpp"
@@ -105,9 +107,11 @@ struct LocalService {
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
             const std::string& out_dir, const std::vector<std::string>& params, double timeout_s,
-            const std::string& strategy, bool quiet, const std::string& params_file, const std::string& preset) {
+            const std::string& strategy, bool quiet, const std::string& params_file, const std::string& preset,
+            bool force) {
   const bool local = ls.enabled;
   dds::GoalSpec goal = cli::MakeGoal(obj);
+  cli::PrepareOutputDir(out_dir, force);  // before the run: a bad folder must not waste it
   goal.max_steps = steps;
   exploration::Strategy strat = exploration::Strategy::kPotentialField;
   if (!exploration::ParseStrategy(strategy, &strat)) {
@@ -119,11 +123,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     for (const auto& p : cli::ReadParamsFile(cli::PresetFile(preset))) goal.params.push_back(p);
   if (!params_file.empty())
     for (const auto& p : cli::ReadParamsFile(params_file)) goal.params.push_back(p);
-  for (const std::string& p : params) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("--param wants NAME=VALUE, got '" + p + "'");
-    goal.params.emplace_back(p.substr(0, eq), std::stod(p.substr(eq + 1)));
-  }
+  for (const std::string& p : params) goal.params.push_back(cli::ParseParamArg(p));
   // from here a Ctrl-C is ours: before the goal is sent it ends the run, after it cancels
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -141,6 +141,10 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
     if (!ls.backend_options.empty()) cfg.backend_options_yaml = ls.backend_options;
     cfg.domain_id = c.domain;
     cfg.service_name = "local-" + std::to_string(getpid());
+    cfg.ros2_face = false;  // private to this process: no ROS 2 node could reach it
+    // the user's own mesh, wherever it is: a --local service reads what this user can
+    if (goal.object && goal.object->kind == hal::ObjectSpec::Kind::kMesh)
+      cfg.mesh_dirs.push_back(std::filesystem::path(goal.object->mesh_path).parent_path().string());
     if (!c.qos.empty()) cfg.qos_profile_file = c.qos;
     conn.service = cfg.service_name;
     service = std::make_unique<dds::ExplorationService>(
@@ -300,6 +304,10 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   if (goal.max_steps > 0) info.params_in_force->termination.max_steps = goal.max_steps;
   info.strategy = exploration::StrategyName(info.params_in_force->strategy);
   info.partial = partial;
+  if (local) {
+    info.backend_options = ls.backend_options;
+    info.backend_options_known = true;
+  }
   {
     std::lock_guard<std::mutex> lock(m);
     info.chunks_received = static_cast<std::uint32_t>(chunks.size());
@@ -354,10 +362,11 @@ int Status(const Common& c, const std::string& goal_id) {
 
 // the outputs of a retained goal (this incarnation's, or kept in the
 // service's state store across a restart), from any client
-int Fetch(const Common& c, const std::string& goal_id, const std::string& out_dir) {
+int Fetch(const Common& c, const std::string& goal_id, const std::string& out_dir, bool force) {
   dds::GoalId id{};
   if (!dds::ParseGoalId(goal_id, &id)) throw std::invalid_argument("not a goal id: " + goal_id);
   if (out_dir.empty()) throw std::invalid_argument("--out is required");
+  cli::PrepareOutputDir(out_dir, force);
   dds::ExplorationClient client(c.Client());
   if (!Connected(client, c, 10000ms)) return 2;
   auto st = client.Command(id, dds::CommandKind::kFetch, 10000ms);
@@ -410,6 +419,7 @@ int Cancel(const Common& c, const std::string& goal_id, const std::string& token
 
 int main(int argc, char** argv) {
   CLI::App app{"tactex: tactile exploration client"};
+  app.set_version_flag("--version", tactex::VersionLine("tactex"));
   app.require_subcommand(1);
   Common c;
   auto add_common = [&](CLI::App* s) {
@@ -439,11 +449,23 @@ int main(int argc, char** argv) {
   auto* object_opt = explore->add_option("--object", obj.kind, "object kind")
       ->check(CLI::IsMember({"sphere", "cylinder", "box", "capsule", "mesh"}));
   scene_opt->excludes(object_opt);
-  explore->add_option("--radius", obj.radius, "[m]");
-  explore->add_option("--length", obj.length, "[m]");
+  explore->add_option("--radius", obj.radius, "sphere, cylinder, capsule radius [m]")->capture_default_str();
+  explore->add_option("--length", obj.length, "cylinder, capsule length [m]")->capture_default_str();
   explore->add_option("--size", obj.size, "box X,Y,Z [m]")->delimiter(',')->expected(3);
-  explore->add_option("--mesh", obj.mesh, "mesh file (OBJ)");
-  explore->add_option("--pose", obj.pose, "X,Y,Z,ROLL,PITCH,YAW [m, rad]")->delimiter(',')->expected(6);
+  explore->add_option("--mesh", obj.mesh, "mesh file of --object mesh: " + hal::MeshFileExtensionList());
+  std::string mesh_units;
+  auto* scale_opt = explore->add_option("--mesh-scale", obj.mesh_scale, "the mesh file's unit in metres (0.001: mm)")
+                        ->capture_default_str()
+                        ->check(CLI::PositiveNumber);
+  explore->add_option("--mesh-units", mesh_units, "the mesh file's unit: m, cm or mm (instead of --mesh-scale)")
+      ->check(CLI::IsMember({"m", "cm", "mm"}))
+      ->excludes(scale_opt);
+  explore->add_option("--pose", obj.pose,
+                      "X,Y,Z,ROLL,PITCH,YAW [m, rad; degrees with --rpy-deg], R = Rz(yaw) Ry(pitch) Rx(roll); "
+                      "default 0.38,0,0.27,0,0,0 (in front of the hand)")
+      ->delimiter(',')
+      ->expected(6);
+  explore->add_flag("--rpy-deg", obj.rpy_deg, "--pose's roll, pitch and yaw are in degrees");
   explore->add_option("--steps", steps, "step budget (default: the service's)")->check(CLI::Range(1, 10000000));
   explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE (tactex params)");
   std::string params_file;
@@ -455,7 +477,11 @@ int main(int argc, char** argv) {
                       "a shipped parameter set: paper (section IV as written) or tactex (the defaults); "
                       "--params-file and --param on top");
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
-  explore->add_option("--out", out_dir, "output folder")->required();
+  explore->add_option("--out", out_dir, "output folder: new or empty (checked before the goal is sent)")->required();
+  bool force = false;
+  explore->add_flag("--force", force, "replace the outputs of an earlier run in --out");
+  explore->footer("exit status: 0 SUCCEEDED; 2 a usage error, a bad value or REJECTED; 3 ABORTED, or the service "
+                  "lost; 4 CANCELED; 130 interrupted (Ctrl-C)");
   bool quiet = false;
   std::string strategy = "field";
   explore->add_flag("--verbose", ls.verbose, "log the --local service");
@@ -479,7 +505,8 @@ int main(int argc, char** argv) {
   add_common(fetch);
   std::string fetch_out;
   fetch->add_option("goal_id", goal_id, "goal UUID")->required();
-  fetch->add_option("--out", fetch_out, "output folder")->required();
+  fetch->add_option("--out", fetch_out, "output folder: new or empty")->required();
+  fetch->add_flag("--force", force, "replace the outputs of an earlier run in --out");
 
   auto* list = app.add_subcommand("list", "services on the domain");
   add_common(list);
@@ -501,12 +528,13 @@ int main(int argc, char** argv) {
   try {
     if (*explore) {
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
+      if (!mesh_units.empty()) obj.mesh_scale = mesh_units == "mm" ? 0.001 : mesh_units == "cm" ? 0.01 : 1.0;
       if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))
         throw std::invalid_argument("--backend-options and --config configure the --local service: give --local");
-      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file, preset);
+      return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file, preset, force);
     }
     if (*status) return Status(c, goal_id);
-    if (*fetch) return Fetch(c, goal_id, fetch_out);
+    if (*fetch) return Fetch(c, goal_id, fetch_out, force);
     if (*cancel) return Cancel(c, goal_id, token);
     if (*list) {
       for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos, c.security))

@@ -18,7 +18,9 @@ struct ObjectArgs {
   double radius = 0.05, length = 0.1;
   std::vector<double> size;  ///< X,Y,Z [m]
   std::string mesh;
-  std::vector<double> pose;  ///< X,Y,Z,ROLL,PITCH,YAW [m, rad]
+  double mesh_scale = 1.0;   ///< the mesh file's unit in metres (0.001: a file in mm)
+  std::vector<double> pose;  ///< X,Y,Z,ROLL,PITCH,YAW [m, rad; degrees with rpy_deg]
+  bool rpy_deg = false;      ///< the pose's angles are in degrees
 };
 
 /// Builds the goal (object, estimate, label); throws std::invalid_argument.
@@ -41,7 +43,24 @@ struct RunInfo {
   /// No result came (service lost, timeout, interrupt): the outputs hold what
   /// was streamed: the cloud chunks, the live (decimated) progress, the events.
   bool partial = false;
+  /// the --local service's backend options (YAML); empty for a remote service (not known here)
+  std::string backend_options;
+  bool backend_options_known = false;
 };
+
+/// One --param NAME=VALUE: a number, a bool as true / false, an enum by
+/// name; throws std::invalid_argument naming the parameter and what it allows.
+std::pair<std::string, double> ParseParamArg(const std::string& arg);
+
+/// The file names WriteOutputs writes and tactex_plot.py adds: what --force clears.
+const std::vector<std::string>& OutputFileNames();
+
+/// Checks an output folder before a goal is sent: it is created if missing
+/// and must be writable; a folder that holds anything is refused unless
+/// `force`, which removes the outputs of an earlier run there (OutputFileNames)
+/// and refuses if anything else is left. Throws std::invalid_argument naming
+/// the folder and what to do.
+void PrepareOutputDir(const std::string& dir, bool force);
 
 /// Writes cloud.pcd, cloud.ply, progress.csv, events.csv, attractive_remaining.csv, report.json into
 /// dir (created). Returns the list of files written; throws on failure.

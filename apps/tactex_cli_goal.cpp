@@ -1,3 +1,5 @@
+#include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "tactex/exploration/object_estimate.hpp"
@@ -25,10 +27,12 @@ dds::GoalSpec MakeGoal(const ObjectArgs& a) {
       if (a.size.size() != 3) throw std::invalid_argument("--size needs X,Y,Z");
       o.size = Eigen::Vector3d(a.size[0], a.size[1], a.size[2]);
     }
-    o.mesh_path = a.mesh;
+    o.mesh_path = a.mesh.empty() ? a.mesh : std::filesystem::absolute(a.mesh).lexically_normal().string();
+    o.mesh_scale = a.mesh_scale;
     if (!a.pose.empty()) {
       if (a.pose.size() != 6) throw std::invalid_argument("--pose needs X,Y,Z,ROLL,PITCH,YAW");
-      o.X_WO = hal::PoseFromXyzRpy({a.pose[0], a.pose[1], a.pose[2]}, {a.pose[3], a.pose[4], a.pose[5]});
+      const double k = a.rpy_deg ? M_PI / 180.0 : 1.0;
+      o.X_WO = hal::PoseFromXyzRpy({a.pose[0], a.pose[1], a.pose[2]}, {k * a.pose[3], k * a.pose[4], k * a.pose[5]});
     } else {
       // in front of the hand's home pose (the paper's "close placement")
       o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);

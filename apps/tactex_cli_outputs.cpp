@@ -5,13 +5,21 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+
 #include <nlohmann/json.hpp>
 
 #include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/params.hpp"
+#include "tactex/hal/hand_description.hpp"
+#include "tactex/hal/resources.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
+#include "tactex_version.hpp"
 
 namespace tactex::cli {
 namespace {
@@ -47,7 +55,10 @@ nlohmann::json ObjectJson(const hal::ObjectSpec& o) {
   const Eigen::Matrix3d R = o.X_WO.rotation();
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
-  nlohmann::json j = {{"kind", hal::ObjectKindName(o.kind)}, {"pose", {t.x(), t.y(), t.z(), roll, pitch, yaw}}};
+  nlohmann::json j = {{"kind", hal::ObjectKindName(o.kind)},
+                      {"pose", {t.x(), t.y(), t.z(), roll, pitch, yaw}},
+                      {"pose_convention", "x y z [m], roll pitch yaw [rad] in the world frame; "
+                                          "R = Rz(yaw) Ry(pitch) Rx(roll)"}};
   if (o.kind == hal::ObjectSpec::Kind::kBox) j["size"] = {o.size.x(), o.size.y(), o.size.z()};
   if (o.kind != hal::ObjectSpec::Kind::kBox && o.kind != hal::ObjectSpec::Kind::kMesh) j["radius"] = o.radius;
   if (o.kind == hal::ObjectSpec::Kind::kCylinder || o.kind == hal::ObjectSpec::Kind::kCapsule) j["length"] = o.length;
@@ -70,8 +81,40 @@ void WriteAttractive(const fs::path& p, const dds::GoalResult& r) {
   for (const auto& a : r.attractive_points) out << a.x() << ',' << a.y() << ',' << a.z() << '\n';
 }
 
+// the pad index of cloud.pcd / cloud.ply -> the pad's name, from the shipped
+// hand model (null if it cannot be read)
+nlohmann::json PadNames() {
+  try {
+    const auto hand =
+        hal::HandDescription::FromUrdfFile(hal::FindResource(hal::ResourceKind::kModel, "tactex_hand.urdf"));
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& pad : hand->pads()) names.push_back(pad.name);
+    return names;
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// report.json's layout; raise it with any change of a key's meaning or any removal
+constexpr int kReportSchemaVersion = 1;
+
 void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& info) {
   nlohmann::json j;
+  j["schema_version"] = kReportSchemaVersion;
+  j["tactex"] = {{"version", Version()}, {"commit", Commit()}};
+  j["created_utc"] = UtcNow();
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  j["host"] = host;
   j["goal_id"] = dds::ToString(r.id);
   j["backend"] = r.backend.empty() ? info.backend : r.backend;
   j["scene"] = r.scene_name.empty() ? info.scene : r.scene_name;
@@ -82,6 +125,12 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   if (info.object) j["object"] = ObjectJson(*info.object);
   j["thresholds"] = ThresholdsJson(info);
   if (info.params_in_force) j["params"] = ParamsJson(*info.params_in_force);
+  // what the goal overrode (tactex params names), as sent
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const auto& [name, value] : info.params) overrides[name] = value;
+  j["overrides"] = overrides;
+  j["backend_options"] = info.backend_options_known ? nlohmann::json(info.backend_options) : nlohmann::json(nullptr);
+  j["pads"] = PadNames();
   j["final_state"] = dds::GoalStateName(r.state);
   j["partial"] = info.partial;
   j["reason"] = dds::ReasonCodeName(r.code);
@@ -98,12 +147,12 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["cloud_chunks"] = {{"published", r.cloud_chunks}, {"received", info.chunks_received},
                        {"complete", info.chunks_complete}};
   j["loop_step_us"] = {{"mean", r.loop_step_mean_us}, {"max", r.loop_step_max_us}};
-  if (r.has_quality) {
-    j["coverage_5mm"] = r.coverage_5mm;
-    j["mean_error_mm"] = r.mean_error_mm;
-    j["max_error_mm"] = r.max_error_mm;
-    j["chamfer_mm"] = r.chamfer_mm;
-  }
+  // against the ground truth: null where there is none (a real hand) or no contact
+  const bool q = r.has_quality && r.contacts > 0;
+  j["coverage_5mm"] = q ? nlohmann::json(r.coverage_5mm) : nlohmann::json(nullptr);
+  j["mean_error_mm"] = q ? nlohmann::json(r.mean_error_mm) : nlohmann::json(nullptr);
+  j["max_error_mm"] = q ? nlohmann::json(r.max_error_mm) : nlohmann::json(nullptr);
+  j["chamfer_mm"] = q ? nlohmann::json(r.chamfer_mm) : nlohmann::json(nullptr);
   std::ofstream out = Open(p);
   out << j.dump(2) << '\n';
 }
@@ -118,6 +167,42 @@ std::string ScenesJson() {
                     {"paper_attractive", s.paper_attractive}, {"paper_reconfigurations", s.paper_reconfigurations}});
   }
   return list.dump(2);
+}
+
+const std::vector<std::string>& OutputFileNames() {
+  static const std::vector<std::string> names{"cloud.pcd",   "cloud.ply",        "progress.csv",
+                                              "events.csv",  "attractive_remaining.csv", "report.json",
+                                              "progress.png", "reconfiguration.png",     "cloud.png"};
+  return names;
+}
+
+void PrepareOutputDir(const std::string& dir, bool force) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (fs::exists(d, ec) && !fs::is_directory(d, ec))
+    throw std::invalid_argument("--out '" + dir + "' is a file, not a folder");
+  fs::create_directories(d, ec);
+  if (ec) throw std::invalid_argument("--out '" + dir + "': cannot create the folder (" + ec.message() + ")");
+  if (access(d.c_str(), W_OK | X_OK) != 0) throw std::invalid_argument("--out '" + dir + "': the folder is not writable");
+  std::vector<std::string> others;
+  for (const auto& e : fs::directory_iterator(d, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto& ours = OutputFileNames();
+    if (force && std::find(ours.begin(), ours.end(), name) != ours.end()) {
+      fs::remove(e.path(), ec);
+      if (ec) throw std::invalid_argument("--force: cannot remove '" + e.path().string() + "' (" + ec.message() + ")");
+    } else {
+      others.push_back(name);
+    }
+  }
+  if (others.empty()) return;
+  std::string list;
+  for (std::size_t i = 0; i < others.size() && i < 5; ++i) list += (i ? ", " : "") + others[i];
+  if (others.size() > 5) list += ", ...";
+  throw std::invalid_argument("--out '" + dir + "' is not empty (" + list + ")" +
+                              (force ? ": --force clears only the outputs of a run, move the rest away"
+                                     : ": give an empty or new folder, or --force to replace the outputs of an "
+                                       "earlier run there"));
 }
 
 std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalResult& r, const RunInfo& info) {

@@ -104,6 +104,18 @@ std::vector<std::pair<std::string, double>> ReadParamsFile(const std::string& pa
   return out;
 }
 
+std::pair<std::string, double> ParseParamArg(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--param wants NAME=VALUE, got '" + arg + "'");
+  const std::string name = arg.substr(0, eq), text = arg.substr(eq + 1);
+  exploration::ExplorationParams defaults;
+  TextValue t{name, text, false, std::nullopt, ""};
+  defaults.Visit(t);
+  if (!t.found) throw std::invalid_argument("--param: unknown parameter " + name + " (`tactex params` lists them)");
+  if (!t.value) throw std::invalid_argument("--param " + name + " = '" + text + "' must be " + t.allowed);
+  return {name, *t.value};
+}
+
 nlohmann::json ParamsJson(const exploration::ExplorationParams& p) {
   nlohmann::json j = nlohmann::json::object();
   for (const hal::ParamInfo& r : hal::ListParams(p)) j[r.name] = Value(r);

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tactex_version.hpp"
 #include "tactex/dds/exploration_service.hpp"
 
 namespace {
@@ -26,6 +27,7 @@ void Log(const std::string& line) {
 
 int main(int argc, char** argv) {
   CLI::App app{"tactex exploration service (Fast DDS)"};
+  app.set_version_flag("--version", tactex::VersionLine("tactex-server"));
   std::string config_file, backend, name, backend_options, isolation, state_dir, security;
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;

@@ -2,6 +2,7 @@ add_library(tactex_hal SHARED
   src/status.cpp
   src/param_meta.cpp
   src/object_spec.cpp
+  src/mesh_file.cpp
   src/analytic_ground_truth.cpp
   src/urdf_parser.cpp
   src/hand_description.cpp
@@ -13,9 +14,11 @@ add_library(tactex_hal SHARED
   src/ik_adapter.cpp
 )
 tactex_layer_library(tactex_hal hal)
+# Assimp reads the user's meshes (src/mesh_file.cpp only)
+find_package(assimp REQUIRED)
 target_link_libraries(tactex_hal
   PUBLIC Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})
+  PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML2 assimp::assimp ${CMAKE_DL_LIBS})
 # the resource lookup (src/resources.cpp): install directories relative to the
 # prefix the library finds itself in; the build and source trees' directories
 # only for the build tree's copy of the library (recognised by its directory,

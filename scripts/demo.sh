@@ -6,5 +6,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/build.sh"
 out="${TACTEX_OUT:-$root/out/sphere_r50_close}"
-"$root/build/apps/tactex" explore --local --backend sim --scene sphere_r50_close --out "$out"
+"$root/build/apps/tactex" explore --local --backend sim --scene sphere_r50_close --force --out "$out"
 /usr/bin/python3 "$root/scripts/tactex_plot.py" "$out"

@@ -41,12 +41,18 @@ METHODS = {"tactex": [], "paper": ["--preset", "paper"], "naive": ["--strategy",
 
 def explore(tactex, scene, outdir, steps, strategy, standoff=None):
     os.makedirs(outdir, exist_ok=True)
-    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--quiet"] + METHODS[strategy]
+    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
     if steps:
         cmd += ["--steps", str(steps)]
     if standoff is not None:
         cmd += ["--param", "init.standoff=%.4f" % standoff]
-    rc, wall = run(cmd, os.path.join(outdir, "explore.log"))
+    # the run's log goes in once tactex has written its outputs (it refuses a
+    # folder holding other files; --force replaces only its own outputs)
+    log = os.path.join(outdir, "explore.log")
+    if os.path.exists(log):
+        os.remove(log)
+    rc, wall = run(cmd, outdir + ".explore.log")
+    os.replace(outdir + ".explore.log", log)
     if rc == 0 and standoff is None:
         subprocess.call([sys.executable, os.path.join(HERE, "tactex_plot.py"), outdir],
                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

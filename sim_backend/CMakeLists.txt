@@ -4,11 +4,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 
 add_subdirectory(scenes)
 
-# PCL is confined to the mesh loader
+# PCL is confined to the mesh loader (other mesh formats: hal::ReadMeshFile, Assimp)
 add_library(tactex_sim_mesh_io OBJECT src/mesh_loader.cpp)
 target_include_directories(tactex_sim_mesh_io PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(tactex_sim_mesh_io PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(tactex_sim_mesh_io PRIVATE Eigen3::Eigen)
+target_link_libraries(tactex_sim_mesh_io PRIVATE Eigen3::Eigen tactex::hal)
 set_target_properties(tactex_sim_mesh_io PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # the simulation itself; a static library so tests and benchmarks reach the

@@ -34,7 +34,7 @@ target_link_libraries(tactex_dds
 # One running goal's backend in its own process (ServiceConfig::goal_isolation):
 # started by the service, spoken to over two pipes (src/worker_pipe.hpp).
 add_executable(tactex-goal-worker src/worker_main.cpp)
-target_link_libraries(tactex-goal-worker PRIVATE tactex_dds tactex::idl yaml-cpp Threads::Threads)
+target_link_libraries(tactex-goal-worker PRIVATE tactex_dds tactex::idl tactex_version yaml-cpp Threads::Threads)
 install(TARGETS tactex-goal-worker DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/tactex)
 tactex_install_rpath(tactex-goal-worker ${CMAKE_INSTALL_LIBEXECDIR}/tactex)
 install(FILES ${CMAKE_SOURCE_DIR}/config/tactex_qos.xml ${CMAKE_SOURCE_DIR}/config/tactex_service.yaml

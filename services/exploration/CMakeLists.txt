@@ -40,5 +40,6 @@ endif()
 if(TARGET tactex::scenes)
   add_executable(tactex_explore_scene bench/explore_scene.cpp)
   find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(tactex_explore_scene PRIVATE tactex::exploration tactex::scenes nlohmann_json::nlohmann_json)
+  target_link_libraries(tactex_explore_scene PRIVATE tactex::exploration tactex::scenes tactex_version
+                                              nlohmann_json::nlohmann_json)
 endif()

@@ -1,4 +1,6 @@
-// The only translation unit that sees PCL.
+// The only translation unit of the simulation that sees PCL: OBJ and PLY
+// through PCL's readers (the shipped meshes' path, unchanged), every other
+// format through hal::ReadMeshFile (Assimp).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
+#include "tactex/hal/mesh_file.hpp"
 #include "triangle_mesh.hpp"
 
 namespace tactex::sim {
@@ -39,6 +42,11 @@ pcl::PolygonMesh ReadPcl(const std::string& path, const std::string& field) {
 TriangleMesh LoadTriangleMesh(const std::string& path, double scale, const std::string& field) {
   if (!(std::isfinite(scale) && scale > 0.0))
     throw std::invalid_argument(field + ": mesh scale must be finite and > 0");
+  const std::string ext = Lower(path.size() > 4 ? path.substr(path.size() - 4) : path);
+  if (ext != ".obj" && ext != ".ply") {
+    hal::MeshData m = hal::ReadMeshFile(path, scale, field);
+    return TriangleMesh{std::move(m.vertices), std::move(m.triangles)};
+  }
   pcl::PolygonMesh pm = ReadPcl(path, field);
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::fromPCLPointCloud2(pm.cloud, cloud);

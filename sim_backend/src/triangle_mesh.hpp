@@ -14,8 +14,9 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
-/// Loads an OBJ or PLY file (chosen by extension, case-insensitive) through
-/// PCL's readers, fan-triangulates polygons, scales the vertices. Throws
+/// Loads a mesh file: OBJ or PLY (by extension, case-insensitive) through
+/// PCL's readers, any other format of hal::MeshFileExtensions() through
+/// Assimp; fan-triangulates polygons, scales the vertices. Throws
 /// std::invalid_argument naming `field` for an unreadable, empty, degenerate
 /// or non-finite mesh.
 TriangleMesh LoadTriangleMesh(const std::string& path, double scale, const std::string& field);

@@ -15,6 +15,11 @@ add_test(NAME apps.explore_rejects_an_unknown_parameter
   COMMAND ${_tactex} explore --local --backend stub --scene sphere_r50_close --param field.warp=1 --out ${CMAKE_BINARY_DIR}/bad_param)
 set_tests_properties(apps.explore_rejects_an_unknown_parameter PROPERTIES
   PASS_REGULAR_EXPRESSION "field.warp")
+# the command line's edges: --out before the run, --force, report.json's keys,
+# scene suggestions, --param errors, --version everywhere, exit statuses
+add_test(NAME apps.cli_edges
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_edges_test.py ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/cli_edges)
+set_tests_properties(apps.cli_edges PROPERTIES TIMEOUT 300)
 add_test(NAME apps.params_lists_every_parameter
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/params_listing_test.py ${_tactex})
 # what a user reads: the exit status, every output file, report.json's fields
@@ -23,6 +28,14 @@ add_test(NAME apps.explore_stub_writes_every_output
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_run --steps 200
           -- --local --backend stub --scene sphere_r50_close --steps 200)
 set_tests_properties(apps.explore_stub_writes_every_output PROPERTIES TIMEOUT 300)
+# a user's own mesh: an STL in millimetres, outside every shipped folder, from the CLI in one command
+if(TARGET tactex_backend_sim)
+  add_test(NAME apps.explore_an_stl_in_millimetres
+    COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stl_mm --steps 600
+            -- --local --backend sim --object mesh --mesh ${CMAKE_SOURCE_DIR}/tests/hal/meshes/cube_mm.stl
+               --mesh-units mm --pose 0.40,0,0.27,0,0,45 --rpy-deg --steps 600)
+  set_tests_properties(apps.explore_an_stl_in_millimetres PROPERTIES TIMEOUT 300)
+endif()
 # exploration parameters from a YAML file (nested, arrays, bools and enums by name)
 add_test(NAME apps.explore_reads_a_params_file
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_params_file --steps 100

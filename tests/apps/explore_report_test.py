@@ -23,7 +23,7 @@ def main():
     p.add_argument("--min-coverage", type=float, default=None, help="coverage_5mm floor, 0..1")
     p.add_argument("--param", action="append", default=[], help="NAME=VALUE report.json's params must show")
     a = p.parse_args(argv[:sep])
-    cmd = [a.tactex, "explore", *argv[sep + 1:], "--quiet", "--out", a.out]
+    cmd = [a.tactex, "explore", *argv[sep + 1:], "--quiet", "--force", "--out", a.out]
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     failures = []
     if run.returncode != 0:

@@ -1,7 +1,8 @@
 tactex_add_test(tactex_hal_tests
   SOURCES urdf_test.cpp kinematics_test.cpp plugin_loader_test.cpp stub_conformance_test.cpp stub_backend_test.cpp
-          analytic_ground_truth_test.cpp handle_contract_test.cpp resources_test.cpp
+          analytic_ground_truth_test.cpp handle_contract_test.cpp resources_test.cpp mesh_file_test.cpp
   LIBS tactex::hal)
+target_compile_definitions(tactex_hal_tests PRIVATE TACTEX_TEST_MESH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/meshes")
 add_dependencies(tactex_hal_tests tactex_backend_stub tactex_test_plugins)
 target_include_directories(tactex_hal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

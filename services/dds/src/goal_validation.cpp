@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "idl_conversion.hpp"
+#include "tactex/hal/mesh_file.hpp"
 #include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 
@@ -40,9 +41,7 @@ std::optional<Rejection> CheckMesh(const msg::SceneObject& s, const GoalLimits& 
   if (p.empty()) return Invalid("scene.mesh_path", "required for kind mesh");
   if (!PrintableId(p, false) || p.find("..") != std::string::npos)
     return Invalid("scene.mesh_path", "must be printable and must not contain '..'");
-  const std::string ext = fs::path(p).extension().string();
-  if (ext != ".obj" && ext != ".ply" && ext != ".OBJ" && ext != ".PLY")
-    return Invalid("scene.mesh_path", "must end in .obj or .ply");
+  if (!hal::IsMeshFile(p)) return Invalid("scene.mesh_path", "must be a mesh file: " + hal::MeshFileExtensionList());
   for (const std::string& dir : limits.mesh_dirs) {
     std::error_code ec;
     const fs::path candidate = fs::path(p).is_absolute() ? fs::path(p) : fs::path(dir) / p;
@@ -55,7 +54,11 @@ std::optional<Rejection> CheckMesh(const msg::SceneObject& s, const GoalLimits& 
       return std::nullopt;
     }
   }
-  return Invalid("scene.mesh_path", "unknown mesh '" + p + "' (not a file under the service's mesh directories)");
+  std::string dirs;
+  for (const std::string& dir : limits.mesh_dirs) dirs += (dirs.empty() ? "" : ", ") + dir;
+  return Invalid("scene.mesh_path", "'" + p + "' is not a readable file under the service's mesh directories (" +
+                                        (dirs.empty() ? std::string("none") : dirs) +
+                                        "; service config key mesh_dirs, or tactex explore --local)");
 }
 
 std::optional<Rejection> CheckScene(const msg::SceneObject& s, const GoalLimits& limits, std::string* mesh) {

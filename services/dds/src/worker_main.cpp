@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "tactex_version.hpp"
 #include "goal_validation.hpp"
 #include "goal_worker.hpp"
 #include "idl_conversion.hpp"
@@ -130,6 +131,10 @@ class Outlet {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::printf("%s\n", tactex::VersionLine("tactex-goal-worker").c_str());
+    return 0;
+  }
   if (argc != 3 || std::strcmp(argv[1], "--parent-pid") != 0) {
     std::fprintf(stderr,
                  "tactex-goal-worker is started by tactex-server (goal_isolation: process), not by hand.\n"

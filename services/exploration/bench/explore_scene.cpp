@@ -32,6 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tactex_version.hpp"
 #include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/explorer.hpp"
@@ -254,6 +255,10 @@ Args Parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::printf("%s\n", tactex::VersionLine("tactex_explore_scene").c_str());
+    return 0;
+  }
   Args args;
   scenes::Scene scene;
   exploration::RunSpec spec;

@@ -1,3 +1,4 @@
+#include "tactex/hal/mesh_file.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 
 #include <cmath>
@@ -40,6 +41,21 @@ ObjectEstimate EstimateFromObject(const hal::ObjectSpec& object, const EstimateN
 }
 
 ObjectEstimate EstimateFromMeshFile(const hal::ObjectSpec& o) {
+  const std::string ext = o.mesh_path.size() > 4 ? o.mesh_path.substr(o.mesh_path.size() - 4) : "";
+  if (ext != ".obj" && ext != ".OBJ") {
+    // any other format: the box of the vertices Assimp reads
+    const hal::MeshData m = hal::ReadMeshFile(o.mesh_path, o.mesh_scale, "mesh");
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& v : m.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    ObjectEstimate e;
+    e.center_W = o.X_WO * (0.5 * (lo + hi));
+    e.orientation_W = Eigen::Quaterniond(o.X_WO.rotation());
+    e.extents = hi - lo;
+    return e;
+  }
   std::ifstream in(o.mesh_path);
   if (!in) throw std::invalid_argument("mesh '" + o.mesh_path + "': cannot be read");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;

@@ -145,6 +145,39 @@ std::vector<std::string> ListScenes() {
   return {names.begin(), names.end()};
 }
 
+namespace {
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " Did you mean a, b?" for the catalogue names nearest to `name` (or those
+// it starts), else ""
+std::string Suggestions(const std::string& name) {
+  std::vector<std::pair<std::size_t, std::string>> near;
+  for (const auto& n : ListScenes()) {
+    const std::size_t d = n.rfind(name, 0) == 0 ? 0 : EditDistance(name, n);
+    if (d <= std::max<std::size_t>(2, name.size() / 3)) near.emplace_back(d, n);
+  }
+  std::sort(near.begin(), near.end());
+  std::string s;
+  for (std::size_t i = 0; i < near.size() && i < 3; ++i) s += (i ? ", " : " Did you mean ") + near[i].second;
+  return s.empty() ? s : s + "?";
+}
+
+}  // namespace
+
 Scene LoadScene(const std::string& name_or_path) {
   fs::path file;
   const bool is_path = name_or_path.find('/') != std::string::npos ||
@@ -155,7 +188,8 @@ Scene LoadScene(const std::string& name_or_path) {
     try {
       file = hal::FindResource(hal::ResourceKind::kScene, name_or_path + ".yaml");
     } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(e.what());
+      throw std::invalid_argument(std::string(e.what()) + Suggestions(name_or_path) +
+                                  " (`tactex scenes` lists the scenes)");
     }
   }
   std::ifstream in(file);

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""What a user meets at the edges of the command line: --out checked before the
+run (a non-empty folder refused, --force replacing an earlier run's outputs),
+"did you mean" for a scene name, a clear error for a bad --param value,
+--version on every program, the exit statuses in --help, and report.json's
+reproducibility keys.
+
+usage: cli_edges_test.py BUILD_DIR WORK_DIR
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+
+
+def run(cmd, timeout=300):
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def main():
+    build, work = sys.argv[1], sys.argv[2]
+    tactex = os.path.join(build, "apps", "tactex")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    stub = ["explore", "--local", "--backend", "stub", "--backend-options", "{time_scale: 0}",
+            "--scene", "sphere_r50_close", "--steps", "200", "--quiet"]
+
+    # a folder that holds someone's file: refused before any run, untouched
+    busy = os.path.join(work, "busy")
+    os.makedirs(busy)
+    open(os.path.join(busy, "notes.txt"), "w").write("mine\n")
+    t0 = time.monotonic()
+    r = run([tactex, *stub, "--out", busy])
+    check(r.returncode == 2, f"non-empty --out: exit {r.returncode}, expected 2")
+    check("is not empty (notes.txt)" in r.stderr and "--force" in r.stderr, f"non-empty --out message: {r.stderr!r}")
+    check(sorted(os.listdir(busy)) == ["notes.txt"], f"non-empty --out was written to: {os.listdir(busy)}")
+    check(time.monotonic() - t0 < 10, "the refusal came after a run")
+    r = run([tactex, *stub, "--force", "--out", busy])
+    check(r.returncode == 2 and "clears only the outputs of a run" in r.stderr,
+          f"--force with a foreign file: exit {r.returncode}, {r.stderr!r}")
+    # a path under a file cannot be created
+    r = run([tactex, *stub, "--out", os.path.join(busy, "notes.txt", "x")])
+    check(r.returncode == 2 and "--out" in r.stderr, f"uncreatable --out: exit {r.returncode}, {r.stderr!r}")
+
+    # a first run, then --force replaces its outputs and removes stale figures
+    out = os.path.join(work, "run")
+    r = run([tactex, *stub, "--out", out])
+    check(r.returncode == 0, f"first run: exit {r.returncode}: {r.stderr}")
+    open(os.path.join(out, "cloud.png"), "w").write("stale figure")
+    r = run([tactex, *stub, "--out", out])
+    check(r.returncode == 2 and "is not empty" in r.stderr, f"second run without --force: exit {r.returncode}")
+    first = json.load(open(os.path.join(out, "report.json")))
+    r = run([tactex, *stub, "--param", "field.d_min=0.015", "--force", "--out", out])
+    check(r.returncode == 0, f"--force run: exit {r.returncode}: {r.stderr}")
+    check(not os.path.exists(os.path.join(out, "cloud.png")), "--force left a stale figure")
+    rep = json.load(open(os.path.join(out, "report.json")))
+    check(rep.get("goal_id") != first.get("goal_id"), "--force did not replace report.json")
+
+    # report.json: what reproduces the run
+    check(rep.get("schema_version") == 1, f"schema_version {rep.get('schema_version')!r}")
+    check(re.fullmatch(r"\d+\.\d+\.\d+", rep.get("tactex", {}).get("version", "")) is not None,
+          f"tactex.version {rep.get('tactex')!r}")
+    check(re.fullmatch(r"([0-9a-f]{12}(\+dirty)?|unknown)", rep.get("tactex", {}).get("commit", "")) is not None,
+          f"tactex.commit {rep.get('tactex')!r}")
+    check(re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", rep.get("created_utc", "")) is not None,
+          f"created_utc {rep.get('created_utc')!r}")
+    check(bool(rep.get("host")), "no host")
+    check(rep.get("overrides") == {"field.d_min": 0.015}, f"overrides {rep.get('overrides')!r}")
+    check(rep.get("params", {}).get("field.d_min") == 0.015, "params in force lack the override")
+    check(rep.get("backend_options") == "{time_scale: 0}", f"backend_options {rep.get('backend_options')!r}")
+    pads = rep.get("pads")
+    check(isinstance(pads, list) and len(pads) > 5 and all(isinstance(p, str) for p in pads), f"pads {pads!r}")
+    check("pose_convention" in rep.get("object", {}), "object without its pose convention")
+    for k in ("coverage_5mm", "mean_error_mm", "max_error_mm", "chamfer_mm"):
+        check(k in rep, f"report.json lacks {k}")
+
+    # no contact (a tiny sphere far from the hand, few steps): the quality keys are null, not absent
+    none = os.path.join(work, "none")
+    r = run([tactex, "explore", "--local", "--backend", "stub", "--backend-options", "{time_scale: 0}",
+             "--object", "sphere", "--radius", "0.01", "--pose", "0.5,0.5,0.6,0,0,0", "--steps", "20",
+             "--quiet", "--out", none])
+    if r.returncode == 0 and os.path.exists(os.path.join(none, "report.json")):
+        rn = json.load(open(os.path.join(none, "report.json")))
+        if rn.get("contacts") == 0:
+            for k in ("coverage_5mm", "mean_error_mm", "max_error_mm", "chamfer_mm"):
+                check(k in rn and rn[k] is None, f"no contacts: {k} = {rn.get(k, 'absent')!r}, expected null")
+
+    # a scene name with a typo: the nearest names
+    r = run([tactex, "explore", "--local", "--scene", "sphere_r50_clse", "--out", os.path.join(work, "typo")])
+    check(r.returncode == 2 and "Did you mean sphere_r50_close" in r.stderr, f"scene typo: {r.stderr!r}")
+    # a bad parameter value: the parameter and what it allows, not "stod"
+    r = run([tactex, *stub, "--param", "field.d_min=maybe", "--out", os.path.join(work, "badparam")])
+    check(r.returncode == 2 and "field.d_min" in r.stderr and "maybe" in r.stderr and "stod" not in r.stderr,
+          f"bad --param value: {r.stderr!r}")
+
+    # --version on every program
+    for prog in [os.path.join(build, "apps", "tactex"), os.path.join(build, "apps", "tactex-server"),
+                 os.path.join(build, "apps", "tactex-hal-demo"),
+                 os.path.join(build, "services", "exploration", "tactex_explore_scene"),
+                 os.path.join(build, "services", "dds", "tactex-goal-worker")]:
+        if not os.path.exists(prog):
+            failures.append(f"missing program {prog}")
+            continue
+        r = run([prog, "--version"], timeout=30)
+        name = os.path.basename(prog)
+        check(r.returncode == 0 and re.match(re.escape(name) + r" \d+\.\d+\.\d+ \(commit ", r.stdout),
+              f"{name} --version: exit {r.returncode}, {r.stdout!r} {r.stderr!r}")
+    # the exit statuses in explore's help
+    r = run([tactex, "explore", "--help"], timeout=30)
+    check("exit status: 0 SUCCEEDED" in r.stdout, "explore --help does not list the exit statuses")
+
+    for f in failures:
+        print("FAIL:", f)
+    if not failures:
+        print("ok: --out checks, --force, report.json keys, scene suggestions, --param errors, --version")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
