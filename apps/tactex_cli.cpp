@@ -466,6 +466,13 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(6);
   explore->add_flag("--rpy-deg", obj.rpy_deg, "--pose's roll, pitch and yaw are in degrees");
+  std::string replay;
+  auto* replay_opt = explore->add_option("--replay", replay,
+                                         "run the goal of a report.json again: its object, step budget and "
+                                         "overrides; --local with its backend and options if it ran --local "
+                                         "(--param on top)")
+                         ->check(CLI::ExistingFile);
+  replay_opt->excludes(scene_opt)->excludes(object_opt);
   explore->add_option("--steps", steps, "step budget (default: the service's)")->check(CLI::Range(1, 10000000));
   explore->add_option("--param", params, "override an exploration parameter, NAME=VALUE (tactex params)");
   std::string params_file;
@@ -527,6 +534,21 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*explore) {
+      if (!replay.empty()) {
+        if (!preset.empty() || !params_file.empty() || *explore->get_option("--steps") ||
+            *explore->get_option("--strategy"))
+          throw std::invalid_argument("--replay takes the run's parameters, steps and strategy: drop --preset, "
+                                      "--params-file, --steps and --strategy (--param adds on top)");
+        cli::Replay r = cli::ReadReplay(replay);
+        obj = r.object;
+        steps = r.steps;
+        params.insert(params.begin(), r.params.begin(), r.params.end());
+        if (r.local && !*explore->get_option("--domain")) {
+          ls.enabled = true;
+          if (!*explore->get_option("--backend")) ls.backend = r.backend;
+          if (!*explore->get_option("--backend-options")) ls.backend_options = r.backend_options;
+        }
+      }
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
       if (!mesh_units.empty()) obj.mesh_scale = mesh_units == "mm" ? 0.001 : mesh_units == "cm" ? 0.01 : 1.0;
       if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))

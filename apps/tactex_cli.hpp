@@ -21,7 +21,20 @@ struct ObjectArgs {
   double mesh_scale = 1.0;   ///< the mesh file's unit in metres (0.001: a file in mm)
   std::vector<double> pose;  ///< X,Y,Z,ROLL,PITCH,YAW [m, rad; degrees with rpy_deg]
   bool rpy_deg = false;      ///< the pose's angles are in degrees
+  std::string label;         ///< the goal's scene label instead of the default (a replay's)
 };
+
+/// What `tactex explore --replay report.json` takes from a report: the goal
+/// (object, label, step budget, overrides) and where it ran.
+struct Replay {
+  ObjectArgs object;
+  int steps = 0;
+  std::vector<std::string> params;  ///< NAME=VALUE, every override of the run
+  bool local = false;
+  std::string backend, backend_options;
+};
+/// Reads a report.json; throws std::invalid_argument naming the file and the key.
+Replay ReadReplay(const std::string& report_path);
 
 /// Builds the goal (object, estimate, label); throws std::invalid_argument.
 dds::GoalSpec MakeGoal(const ObjectArgs& args);

@@ -2,14 +2,61 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include "tactex/exploration/object_estimate.hpp"
 #include "tactex/scenes/scene.hpp"
 #include "tactex_cli.hpp"
 
 namespace tactex::cli {
-namespace {
 
-}  // namespace
+Replay ReadReplay(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--replay '" + path + "': cannot be read");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--replay '" + path + "': not JSON (" + e.what() + ")");
+  }
+  auto need = [&](const nlohmann::json& node, const char* key) -> const nlohmann::json& {
+    if (!node.is_object() || !node.contains(key))
+      throw std::invalid_argument("--replay '" + path + "': no '" + key + "' (a report.json of tactex explore is needed)");
+    return node.at(key);
+  };
+  try {
+    if (j.value("schema_version", 0) != 1)
+      throw std::invalid_argument("--replay '" + path + "': schema_version " + j.value("schema_version", nlohmann::json(nullptr)).dump() +
+                                  ", this tactex reads 1");
+    Replay r;
+    const nlohmann::json& o = need(j, "object");
+    r.object.kind = need(o, "kind").get<std::string>();
+    if (o.contains("radius")) r.object.radius = o.at("radius").get<double>();
+    if (o.contains("length")) r.object.length = o.at("length").get<double>();
+    if (o.contains("size")) r.object.size = o.at("size").get<std::vector<double>>();
+    if (o.contains("mesh")) r.object.mesh = o.at("mesh").get<std::string>();
+    if (o.contains("mesh_scale")) r.object.mesh_scale = o.at("mesh_scale").get<double>();
+    r.object.pose = need(o, "pose").get<std::vector<double>>();
+    r.object.label = j.value("scene", std::string());
+    const nlohmann::json& params = need(j, "params");
+    r.steps = need(params, "termination.max_steps").get<int>();
+    for (const auto& [name, value] : need(j, "overrides").items()) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", value.get<double>());
+      r.params.push_back(name + "=" + buf);
+    }
+    r.local = j.value("local", false);
+    r.backend = j.value("backend", std::string());
+    if (j.contains("backend_options") && j.at("backend_options").is_string())
+      r.backend_options = j.at("backend_options").get<std::string>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("--replay '" + path + "': " + e.what());
+  }
+}
 
 dds::GoalSpec MakeGoal(const ObjectArgs& a) {
   dds::GoalSpec g;
@@ -39,6 +86,7 @@ dds::GoalSpec MakeGoal(const ObjectArgs& a) {
     }
     g.scene_name = "object:" + a.kind;
   }
+  if (!a.label.empty()) g.scene_name = a.label;
   o.Validate();
   if (o.kind == hal::ObjectSpec::Kind::kMesh) g.estimate = exploration::EstimateFromMeshFile(o);
   g.object = o;

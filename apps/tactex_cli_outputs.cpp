@@ -51,10 +51,10 @@ void WriteEvents(const fs::path& p, const dds::GoalResult& r) {
 
 nlohmann::json ObjectJson(const hal::ObjectSpec& o) {
   const Eigen::Vector3d t = o.X_WO.translation();
-  // rpy with R = Rz(yaw) Ry(pitch) Rx(roll), as hal::PoseFromXyzRpy
-  const Eigen::Matrix3d R = o.X_WO.rotation();
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+  // rpy with R = Rz(yaw) Ry(pitch) Rx(roll), as a goal carries it (the same
+  // numbers, so that --replay sends the same goal)
+  const Eigen::Vector3d rpy = hal::RpyFromRotation(o.X_WO.rotation());
+  const double roll = rpy.x(), pitch = rpy.y(), yaw = rpy.z();
   nlohmann::json j = {{"kind", hal::ObjectKindName(o.kind)},
                       {"pose", {t.x(), t.y(), t.z(), roll, pitch, yaw}},
                       {"pose_convention", "x y z [m], roll pitch yaw [rad] in the world frame; "
@@ -62,7 +62,10 @@ nlohmann::json ObjectJson(const hal::ObjectSpec& o) {
   if (o.kind == hal::ObjectSpec::Kind::kBox) j["size"] = {o.size.x(), o.size.y(), o.size.z()};
   if (o.kind != hal::ObjectSpec::Kind::kBox && o.kind != hal::ObjectSpec::Kind::kMesh) j["radius"] = o.radius;
   if (o.kind == hal::ObjectSpec::Kind::kCylinder || o.kind == hal::ObjectSpec::Kind::kCapsule) j["length"] = o.length;
-  if (o.kind == hal::ObjectSpec::Kind::kMesh) j["mesh"] = o.mesh_path;
+  if (o.kind == hal::ObjectSpec::Kind::kMesh) {
+    j["mesh"] = o.mesh_path;
+    j["mesh_scale"] = o.mesh_scale;
+  }
   return j;
 }
 

@@ -84,6 +84,30 @@ def main():
     for k in ("coverage_5mm", "mean_error_mm", "max_error_mm", "chamfer_mm"):
         check(k in rep, f"report.json lacks {k}")
 
+    # --replay: the same goal again from its report.json gives the same cloud,
+    # bit for bit (an STL in mm, a pose in degrees, the simulation, an override)
+    if os.path.exists(os.path.join(build, "plugins", "libtactex_backend_sim.so")):
+        src = os.path.join(work, "orig")
+        cube = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "hal", "meshes", "cube_mm.stl")
+        r = run([tactex, "explore", "--local", "--backend", "sim", "--object", "mesh", "--mesh", cube,
+                 "--mesh-units", "mm", "--pose", "0.40,0.01,0.27,0,0,30", "--rpy-deg", "--steps", "400",
+                 "--param", "field.d_min=0.018", "--quiet", "--out", src])
+        check(r.returncode == 0, f"sim STL run: exit {r.returncode}: {r.stderr}")
+        again = os.path.join(work, "replayed")
+        r = run([tactex, "explore", "--replay", os.path.join(src, "report.json"), "--quiet", "--out", again])
+        check(r.returncode == 0, f"--replay: exit {r.returncode}: {r.stderr}")
+        if r.returncode == 0:
+            a = open(os.path.join(src, "cloud.pcd"), "rb").read()
+            b = open(os.path.join(again, "cloud.pcd"), "rb").read()
+            check(a == b and len(a) > 300, f"--replay gave another cloud ({len(a)} / {len(b)} bytes)")
+            ra = json.load(open(os.path.join(src, "report.json")))
+            rb = json.load(open(os.path.join(again, "report.json")))
+            for k in ("object", "overrides", "params", "backend", "backend_options", "steps", "contacts"):
+                check(ra.get(k) == rb.get(k), f"--replay: {k} differs: {ra.get(k)!r} / {rb.get(k)!r}")
+        r = run([tactex, "explore", "--replay", os.path.join(src, "report.json"), "--steps", "5", "--out",
+                 os.path.join(work, "replay_steps")])
+        check(r.returncode == 2 and "--replay takes the run's" in r.stderr, f"--replay with --steps: {r.stderr!r}")
+
     # no contact (a tiny sphere far from the hand, few steps): the quality keys are null, not absent
     none = os.path.join(work, "none")
     r = run([tactex, "explore", "--local", "--backend", "stub", "--backend-options", "{time_scale: 0}",
