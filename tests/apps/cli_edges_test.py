@@ -108,16 +108,22 @@ def main():
                  os.path.join(work, "replay_steps")])
         check(r.returncode == 2 and "--replay takes the run's" in r.stderr, f"--replay with --steps: {r.stderr!r}")
 
-    # no contact (a tiny sphere far from the hand, few steps): the quality keys are null, not absent
+    # an object out of reach: ABORTED no_contact after termination.no_contact_steps, exit 3, and the
+    # quality keys null (not absent)
     none = os.path.join(work, "none")
     r = run([tactex, "explore", "--local", "--backend", "stub", "--backend-options", "{time_scale: 0}",
-             "--object", "sphere", "--radius", "0.01", "--pose", "0.5,0.5,0.6,0,0,0", "--steps", "20",
-             "--quiet", "--out", none])
-    if r.returncode == 0 and os.path.exists(os.path.join(none, "report.json")):
+             "--object", "sphere", "--radius", "0.03", "--pose", "1.6,0,0.3,0,0,0", "--steps", "600",
+             "--param", "termination.no_contact_steps=200", "--quiet", "--out", none])
+    check(r.returncode == 3, f"out of reach: exit {r.returncode}, expected 3 (ABORTED): {r.stdout} {r.stderr}")
+    check("ABORTED (no_contact)" in r.stdout, f"out of reach: {r.stdout!r}")
+    if os.path.exists(os.path.join(none, "report.json")):
         rn = json.load(open(os.path.join(none, "report.json")))
-        if rn.get("contacts") == 0:
-            for k in ("coverage_5mm", "mean_error_mm", "max_error_mm", "chamfer_mm"):
-                check(k in rn and rn[k] is None, f"no contacts: {k} = {rn.get(k, 'absent')!r}, expected null")
+        check(rn.get("reason") == "no_contact" and rn.get("steps") == 200 and rn.get("contacts") == 0,
+              f"out of reach: reason {rn.get('reason')!r}, steps {rn.get('steps')}, contacts {rn.get('contacts')}")
+        for k in ("coverage_5mm", "mean_error_mm", "max_error_mm", "chamfer_mm"):
+            check(k in rn and rn[k] is None, f"no contacts: {k} = {rn.get(k, 'absent')!r}, expected null")
+    else:
+        failures.append("out of reach: no report.json")
 
     # a scene name with a typo: the nearest names
     r = run([tactex, "explore", "--local", "--scene", "sphere_r50_clse", "--out", os.path.join(work, "typo")])

@@ -161,6 +161,11 @@ GoalResult GoalWorker::Execute() {
     r.state = GoalState::kAborted;
     r.code = ReasonCode::kBackendFault;
     if (r.message.empty()) r.message = rep.status.ToString();
+  } else if (er.reason == exploration::TerminationReason::kNoContact) {
+    r.state = GoalState::kAborted;
+    r.code = ReasonCode::kNoContact;
+    r.message = "no contact in the first " + std::to_string(er.steps) +
+                " steps (termination.no_contact_steps): is the object within the hand's reach, above the ground?";
   } else if (er.reason == exploration::TerminationReason::kCanceled) {
     r.state = GoalState::kCanceled;
     r.message = "canceled by the client";

@@ -75,6 +75,7 @@ const char* ReasonCodeName(ReasonCode c) {
     case ReasonCode::kServiceRestart: return "service_restart";
     case ReasonCode::kNotOwner: return "not_owner";
     case ReasonCode::kQuota: return "quota";
+    case ReasonCode::kNoContact: return "no_contact";
   }
   return "unknown";
 }

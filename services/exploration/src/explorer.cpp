@@ -251,6 +251,8 @@ TerminationReason Explorer::CheckTermination() const {
   if (t.coverage_target > 0.0 && f.attractive_initial() > 0 &&
       1.0 - static_cast<double>(f.attractive().size()) / f.attractive_initial() >= t.coverage_target)
     return TerminationReason::kCoverageTarget;
+  if (t.no_contact_steps > 0 && step_ >= t.no_contact_steps && core_->cloud().empty())
+    return TerminationReason::kNoContact;
   if (step_ >= t.max_steps) return TerminationReason::kStepBudget;
   return TerminationReason::kNone;
 }

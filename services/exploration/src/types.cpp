@@ -47,6 +47,7 @@ const char* TerminationReasonName(TerminationReason r) {
     case TerminationReason::kAttractiveExhausted: return "attractive_exhausted";
     case TerminationReason::kCanceled: return "canceled";
     case TerminationReason::kFault: return "fault";
+    case TerminationReason::kNoContact: return "no_contact";
   }
   return "unknown";
 }

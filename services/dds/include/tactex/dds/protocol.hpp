@@ -41,6 +41,7 @@ enum class ReasonCode : std::uint8_t {
   kServiceRestart,  ///< the service restarted while the goal was queued or running (never run again)
   kNotOwner,        ///< a cancel not proven to come from the goal's sender (REJECTED reply)
   kQuota,           ///< the client's quota of running or queued goals is used up
+  kNoContact,       ///< no contact within termination.no_contact_steps: out of reach or misplaced (ABORTED)
 };
 
 /// What a GoalCommand asks (wire values).

@@ -295,10 +295,14 @@ struct TerminationParams {
   int contact_target = 0;
   double coverage_target = 0.0;
   bool stop_when_exhausted = false;
+  int no_contact_steps = 1500;
 
   template <class V>
   void Visit(V& v) {
     v("max_steps", max_steps, {"steps", AtLeast(1), "step budget"});
+    v("no_contact_steps", no_contact_steps, {"steps", AtLeast(0),
+        "end (the service: ABORTED no_contact) when no contact came in this many steps from the start: an object "
+        "out of reach or misplaced; 0 = off"});
     v("contact_target", contact_target, {"", AtLeast(0), "end at this many raw contacts; 0 = off"});
     v("coverage_target", coverage_target, {"", Closed(0, 1),
         "end at this fraction of P_a consumed (known without ground truth); 0 = off"});

@@ -64,7 +64,7 @@ struct ReconfigurationEvent {
 const char* EventKindName(ReconfigurationEvent::Kind k);
 
 enum class TerminationReason : std::uint8_t {
-  kNone = 0, kStepBudget, kContactTarget, kCoverageTarget, kAttractiveExhausted, kCanceled, kFault,
+  kNone = 0, kStepBudget, kContactTarget, kCoverageTarget, kAttractiveExhausted, kCanceled, kFault, kNoContact,
 };
 const char* TerminationReasonName(TerminationReason r);
 
