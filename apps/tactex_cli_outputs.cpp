@@ -77,6 +77,21 @@ nlohmann::json ThresholdsJson(const RunInfo& info) {
           {"nu_rcp2_min", p.deadlock.nu_rcp2_min}, {"nu_tcp_max", p.deadlock.nu_tcp_max}};
 }
 
+// the joint trajectory: one row per control period, time then every joint [rad]
+void WriteJoints(const fs::path& p, const dds::GoalResult& r) {
+  std::ofstream out = Open(p);
+  out << "time_s";
+  for (const auto& n : r.joint_names) out << ',' << n;
+  out << '\n';
+  const std::size_t n = r.joint_names.size();
+  if (n == 0) return;
+  for (std::size_t k = 0; k < r.joint_times_s.size() && (k + 1) * n <= r.joint_positions.size(); ++k) {
+    out << r.joint_times_s[k];
+    for (std::size_t j = 0; j < n; ++j) out << ',' << r.joint_positions[k * n + j];
+    out << '\n';
+  }
+}
+
 // the attractive sources left at the end (paper Fig. 6, red)
 void WriteAttractive(const fs::path& p, const dds::GoalResult& r) {
   std::ofstream out = Open(p);
@@ -175,6 +190,7 @@ std::string ScenesJson() {
 const std::vector<std::string>& OutputFileNames() {
   static const std::vector<std::string> names{"cloud.pcd",   "cloud.ply",        "progress.csv",
                                               "events.csv",  "attractive_remaining.csv", "report.json",
+                                              "joints.csv",
                                               "progress.png", "reconfiguration.png",     "cloud.png"};
   return names;
 }
@@ -225,8 +241,9 @@ std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalRes
   WriteProgress(d / "progress.csv", r);
   WriteEvents(d / "events.csv", r);
   WriteAttractive(d / "attractive_remaining.csv", r);
+  WriteJoints(d / "joints.csv", r);
   WriteReport(d / "report.json", r, info);
-  for (const char* f : {"progress.csv", "events.csv", "attractive_remaining.csv", "report.json"}) {
+  for (const char* f : {"progress.csv", "events.csv", "attractive_remaining.csv", "joints.csv", "report.json"}) {
     files.push_back((d / f).string());
   }
   return files;

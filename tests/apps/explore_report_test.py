@@ -10,7 +10,8 @@ import os
 import subprocess
 import sys
 
-FILES = ["cloud.pcd", "cloud.ply", "progress.csv", "events.csv", "attractive_remaining.csv", "report.json"]
+FILES = ["cloud.pcd", "cloud.ply", "progress.csv", "events.csv", "attractive_remaining.csv", "joints.csv",
+         "report.json"]
 
 
 def main():
@@ -57,6 +58,19 @@ def main():
             name, value = nv.split("=", 1)
             if str(report.get("params", {}).get(name)) != value:
                 failures.append(f"params {name} = {report.get('params', {}).get(name)!r}, expected {value}")
+        # joints.csv: one row per control period, its time and every joint
+        try:
+            rows = open(os.path.join(a.out, "joints.csv")).read().splitlines()
+            head = rows[0].split(",")
+            if head[0] != "time_s" or len(head) != 16 or "arm_j1" not in head:
+                failures.append(f"joints.csv header {rows[0]!r}")
+            if len(rows) - 1 != report.get("steps"):
+                failures.append(f"joints.csv has {len(rows) - 1} rows for {report.get('steps')} steps")
+            times = [float(r.split(",")[0]) for r in rows[1:]]
+            if any(b <= t for t, b in zip(times, times[1:])):
+                failures.append("joints.csv times do not increase")
+        except (OSError, IndexError, ValueError) as e:
+            failures.append(f"joints.csv unreadable: {e}")
         if a.min_coverage is not None and not report.get("coverage_5mm", 0.0) >= a.min_coverage:
             failures.append(f"coverage_5mm {report.get('coverage_5mm')} below {a.min_coverage}")
     if failures:

@@ -46,6 +46,8 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
     if (throttle_.TakeUnsent() && !history.empty()) Write(history.back(), MonotonicNs());
   }
   void OnJointState(const hal::JointState& js) override {
+    joint_times.push_back(js.stamp_s);
+    for (int j = 0; j < js.position.size(); ++j) joint_positions.push_back(static_cast<float>(js.position[j]));
     if (env_.write_joints) env_.write_joints(js);
   }
   void OnContacts(const std::vector<exploration::ContactPoint>& c) override {
@@ -70,6 +72,8 @@ class GoalWorker::Observer final : public exploration::ExplorationObserver {
   }
   std::vector<exploration::ProgressSample> history;
   std::vector<exploration::ReconfigurationEvent> events;
+  std::vector<double> joint_times;
+  std::vector<float> joint_positions;
 
  private:
   void Write(const exploration::ProgressSample& p, std::uint64_t now) {
@@ -180,6 +184,11 @@ GoalResult GoalWorker::Execute() {
   r.attractive_initial = er.attractive_initial;
   r.attractive_remaining = static_cast<int>(er.attractive_remaining.size());
   r.attractive_points = er.attractive_remaining;
+  for (int j : env_.hand->dof_joints()) r.joint_names.push_back(env_.hand->joints()[j].name);
+  if (observer.joint_positions.size() == observer.joint_times.size() * r.joint_names.size()) {
+    r.joint_times_s = std::move(observer.joint_times);
+    r.joint_positions = std::move(observer.joint_positions);
+  }
   r.reconfigurations_small = er.reconfigurations_small;
   r.reconfigurations_large = er.reconfigurations_large;
   r.history = std::move(observer.history);

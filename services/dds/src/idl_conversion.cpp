@@ -296,6 +296,9 @@ void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out) 
   for (const auto& e : r.events) m.events().push_back(ToIdl(r.id, std::string(), seq++, e));
   m.attractive_points().clear();
   for (const auto& p : r.attractive_points) m.attractive_points().push_back(V(p));
+  m.joint_names().assign(r.joint_names.begin(), r.joint_names.end());
+  m.joint_times_s() = r.joint_times_s;
+  m.joint_positions() = r.joint_positions;
 }
 
 GoalResult FromIdl(const msg::Result& m) {
@@ -339,6 +342,12 @@ GoalResult FromIdl(const msg::Result& m) {
   }
   for (const auto& e : m.events()) r.events.push_back(FromIdl(e));
   for (const auto& p : m.attractive_points()) r.attractive_points.push_back(V(p));
+  for (const auto& n : m.joint_names()) r.joint_names.push_back(n.to_string());
+  // a trajectory whose arrays disagree is dropped, not misread
+  if (!r.joint_names.empty() && m.joint_positions().size() == m.joint_times_s().size() * r.joint_names.size()) {
+    r.joint_times_s = m.joint_times_s();
+    r.joint_positions = m.joint_positions();
+  }
   return r;
 }
 

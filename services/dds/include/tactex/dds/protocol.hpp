@@ -98,6 +98,11 @@ struct GoalResult {
   std::vector<exploration::ProgressSample> history;  ///< one per step
   std::vector<exploration::ReconfigurationEvent> events;
   std::vector<Eigen::Vector3d> attractive_points;  ///< P_a left at the end
+  /// the joint trajectory: per control period its time [s] and every joint's
+  /// position [rad] (joint_positions[k * joint_names.size() + j])
+  std::vector<std::string> joint_names;
+  std::vector<double> joint_times_s;
+  std::vector<float> joint_positions;
 };
 
 /// A service seen on the domain.
