@@ -3,12 +3,14 @@
 //   tactex status GOAL_ID | cancel GOAL_ID --token T | fetch GOAL_ID --out DIR | list | scenes | resources
 //   tactex params [--json] [--backend-params sim]
 #include <unistd.h>
+#include <sys/ioctl.h>
 
 #include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <map>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <filesystem>
@@ -74,20 +76,46 @@ class ProgressBar {
   }
 
  private:
+  // one line that fits the terminal (TIOCGWINSZ; 80 columns when unknown),
+  // redrawn in place and cleared to its end: the most useful fields first,
+  // the rest dropped when the terminal is narrow
   void Draw(bool force) {
     const auto now = std::chrono::steady_clock::now();
     if (!force && now - drawn_ < 100ms) return;
     drawn_ = now;
+    if (!enabled_) return;
+    if (!started_) {
+      started_ = true;
+      t0_ = now;
+      step0_ = last_.step;
+    }
+    winsize ws{};
+    const int cols = ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20 ? ws.ws_col : 80;
     const double f = steps_ > 0 ? std::min(1.0, double(last_.step) / steps_) : 0.0;
-    const int w = 30, n = static_cast<int>(f * w);
-    std::string bar(n, '#');
-    bar += std::string(w - n, '.');
-    char line[256];
-    std::snprintf(line, sizeof line, "\r[%s] step %5d/%d  contacts %6d  attractive %3d (grid %d)  reconf %d small %d large  %-12s",
-                  bar.c_str(), last_.step, steps_, last_.contacts, last_.attractive_remaining, last_.attractive_initial,
-                  small_, large_, exploration::ControlStateName(last_.state));
-    if (enabled_) std::fputs(line, stderr);
+    const double secs = std::chrono::duration<double>(now - t0_).count();
+    const double rate = secs > 0.2 ? (last_.step - step0_) / secs : 0.0;  // control periods per second
+    char eta[32] = "";
+    if (rate > 0.0 && last_.step < steps_) {
+      const int left = static_cast<int>((steps_ - last_.step) / rate + 0.5);
+      std::snprintf(eta, sizeof eta, " ETA %d:%02d", left / 60, left % 60);
+    }
+    char fields[4][96];
+    std::snprintf(fields[0], sizeof fields[0], " %d/%d", last_.step, steps_);
+    std::snprintf(fields[1], sizeof fields[1], " %d contacts", last_.contacts);
+    std::snprintf(fields[2], sizeof fields[2], " %.0f steps/s%s", rate, eta);
+    std::snprintf(fields[3], sizeof fields[3], " P_a %d/%d  reconf %d+%d  %s", last_.attractive_remaining,
+                  last_.attractive_initial, small_, large_, exploration::ControlStateName(last_.state));
+    const int bar_w = std::clamp(cols / 5, 10, 30);
+    std::string text;
+    for (const auto* field : fields)
+      if (static_cast<int>(text.size() + std::strlen(field)) + bar_w + 3 < cols) text += field;
+    const int n = static_cast<int>(f * bar_w);
+    const std::string line = "\r[" + std::string(n, '#') + std::string(bar_w - n, '.') + "]" + text + "\x1b[K";
+    std::fputs(line.c_str(), stderr);
   }
+  bool started_ = false;
+  std::chrono::steady_clock::time_point t0_{};
+  int step0_ = 0;
   std::mutex m_;
   int steps_;
   bool enabled_;
@@ -484,7 +512,7 @@ int main(int argc, char** argv) {
                       "a shipped parameter set: paper (section IV as written) or tactex (the defaults); "
                       "--params-file and --param on top");
   explore->add_option("--timeout", timeout_s, "give up after this many seconds");
-  explore->add_option("--out", out_dir, "output folder: new or empty (checked before the goal is sent)")->required();
+  explore->add_option("--out", out_dir, "output folder: new or empty (checked before the goal is sent); required");
   bool force = false;
   explore->add_flag("--force", force, "replace the outputs of an earlier run in --out");
   explore->footer("exit status: 0 SUCCEEDED; 2 a usage error, a bad value or REJECTED; 3 ABORTED, or the service "
@@ -512,7 +540,7 @@ int main(int argc, char** argv) {
   add_common(fetch);
   std::string fetch_out;
   fetch->add_option("goal_id", goal_id, "goal UUID")->required();
-  fetch->add_option("--out", fetch_out, "output folder: new or empty")->required();
+  fetch->add_option("--out", fetch_out, "output folder: new or empty; required");
   fetch->add_flag("--force", force, "replace the outputs of an earlier run in --out");
 
   auto* list = app.add_subcommand("list", "services on the domain");
@@ -534,6 +562,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*explore) {
+      if (out_dir.empty()) throw std::invalid_argument("--out DIR is required (the folder for the outputs)");
       if (!replay.empty()) {
         if (!preset.empty() || !params_file.empty() || *explore->get_option("--steps") ||
             *explore->get_option("--strategy"))

@@ -133,6 +133,18 @@ def main():
     check(r.returncode == 2 and "field.d_min" in r.stderr and "maybe" in r.stderr and "stod" not in r.stderr,
           f"bad --param value: {r.stderr!r}")
 
+    # the live progress line in a 50-column terminal: every redraw fits, with a rate
+    if shutil.which("script"):
+        inner = (f"stty cols 50; {tactex} explore --local --backend stub --backend-options '{{time_scale: 1}}' "
+                 f"--scene sphere_r50_close --steps 40 --out {os.path.join(work, 'tty')}")
+        r = run(["script", "-qc", inner, "/dev/null"], timeout=120)
+        draws = [re.sub(r"\x1b\[K", "", d) for d in r.stdout.replace("\n", "\r").split("\r") if d.startswith("[")]
+        check(draws and all(len(d) <= 50 for d in draws), f"progress lines wider than 50 columns: {draws[-3:]!r}")
+        check(any("steps/s" in d for d in draws), f"no rate on the progress line: {draws[-3:]!r}")
+    # a mistyped option is named (not "--out is required")
+    r = run([tactex, "explore", "--local", "--scene", "sphere_r50_close", "--outt", os.path.join(work, "t")])
+    check(r.returncode != 0 and "--outt" in r.stderr + r.stdout, f"--outt: {r.stderr!r}")
+
     # --version on every program
     for prog in [os.path.join(build, "apps", "tactex"), os.path.join(build, "apps", "tactex-server"),
                  os.path.join(build, "apps", "tactex-hal-demo"),
