@@ -345,7 +345,8 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   const auto files = cli::WriteOutputs(out_dir, *result, info);
   // the refinement adds sources to the grid's: left can exceed the grid's count
   std::cout << result->steps << " steps, " << result->contacts << " contacts, attractive sources left "
-            << result->attractive_remaining << " (grid " << result->attractive_initial << ", plus refined), "
+            << result->attractive_remaining << " (grid " << result->attractive_initial << ", refinement "
+            << result->attractive_refined << "), "
             << "reconfigurations " << result->reconfigurations_small << " small " << result->reconfigurations_large
             << " large, " << result->wall_time_s << " s\n";
   if (result->has_quality) {

@@ -161,6 +161,8 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["cloud_points"] = r.cloud.size();
   j["attractive_initial"] = r.attractive_initial;
   j["attractive_remaining"] = r.attractive_remaining;
+  j["attractive_refined"] = r.attractive_refined;
+  j["attractive_frame"] = "world, metres (attractive_remaining.csv)";
   j["reconfigurations"] = {{"small", r.reconfigurations_small}, {"large", r.reconfigurations_large}};
   j["cloud_chunks"] = {{"published", r.cloud_chunks}, {"received", info.chunks_received},
                        {"complete", info.chunks_complete}};

@@ -182,6 +182,7 @@ GoalResult GoalWorker::Execute() {
   r.contacts = static_cast<int>(er.cloud.size());
   r.cloud = er.cloud;
   r.attractive_initial = er.attractive_initial;
+  r.attractive_refined = er.attractive_refined;
   r.attractive_remaining = static_cast<int>(er.attractive_remaining.size());
   r.attractive_points = er.attractive_remaining;
   for (int j : env_.hand->dof_joints()) r.joint_names.push_back(env_.hand->joints()[j].name);

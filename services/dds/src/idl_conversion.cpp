@@ -266,6 +266,7 @@ void ToIdl(const GoalResult& r, const std::string& client_id, msg::Result* out) 
   m.contacts(r.contacts);
   m.attractive_initial(r.attractive_initial);
   m.attractive_remaining(r.attractive_remaining);
+  m.attractive_refined(r.attractive_refined);
   m.reconfigurations_small(r.reconfigurations_small);
   m.reconfigurations_large(r.reconfigurations_large);
   m.cloud_chunks(r.cloud_chunks);
@@ -316,6 +317,7 @@ GoalResult FromIdl(const msg::Result& m) {
   r.contacts = m.contacts();
   r.attractive_initial = m.attractive_initial();
   r.attractive_remaining = m.attractive_remaining();
+  r.attractive_refined = m.attractive_refined();
   r.reconfigurations_small = m.reconfigurations_small();
   r.reconfigurations_large = m.reconfigurations_large();
   r.cloud_chunks = m.cloud_chunks();

@@ -270,6 +270,7 @@ void Explorer::Finish(TerminationReason reason, const std::string& message) {
   result_.cloud = core_->cloud();
   result_.attractive_remaining = core_->field().AttractivePoints();
   result_.attractive_initial = core_->field().attractive_initial();
+  result_.attractive_refined = core_->field().attractive_refined();
   for (ExplorationObserver* o : observers_) o->OnFinished(result_);
 }
 

@@ -188,6 +188,7 @@ int SourceField::Refine(const std::vector<Eigen::Vector3d>& fingertips_W) {
     c.added = true;
     ++added;
   }
+  attractive_refined_ += added;
   if (refined()) {  // the last round: nothing reads the candidates again
     candidates_.clear();
     candidate_voxels_.clear();

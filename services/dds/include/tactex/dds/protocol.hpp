@@ -88,6 +88,7 @@ struct GoalResult {
   double sim_time_s = 0.0, wall_time_s = 0.0;
   int contacts = 0;
   int attractive_initial = 0, attractive_remaining = 0;
+  int attractive_refined = 0;  ///< sources the refinement added to the grid's (remaining can exceed the grid)
   int reconfigurations_small = 0, reconfigurations_large = 0;
   std::uint32_t cloud_chunks = 0;
   bool has_quality = false;  ///< ground truth existed (simulation)

@@ -70,6 +70,8 @@ class SourceField {
   const PointSet& attractive() const { return attractive_; }
   const RepulsiveClusters& repulsive() const { return repulsive_; }
   int attractive_initial() const { return attractive_initial_; }
+  /// sources the refinement rounds added to the grid's (IV.B)
+  int attractive_refined() const { return attractive_refined_; }
 
   /// Adds a repulsive source when p lies inside the exploration space.
   bool AddContact(const Eigen::Vector3d& p_W);
@@ -105,6 +107,7 @@ class SourceField {
   PointSet attractive_;
   RepulsiveClusters repulsive_;
   int attractive_initial_ = 0;
+  int attractive_refined_ = 0;
   std::vector<double> delete_r2_;  ///< per attractive source: squared consumption radius
   /// Refinement candidates: the cell centres, each one's squared distance to
   /// the nearest contact within refine_near_max (else infinity), whether it

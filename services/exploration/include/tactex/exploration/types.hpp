@@ -76,6 +76,7 @@ struct ExplorationResult {
   std::vector<ContactPoint> cloud;              ///< every raw contact
   std::vector<Eigen::Vector3d> attractive_remaining;
   int attractive_initial = 0;
+  int attractive_refined = 0;  ///< sources the refinement added to the grid's
   int reconfigurations_small = 0;
   int reconfigurations_large = 0;
 };
