@@ -214,13 +214,7 @@ std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalRes
   std::vector<std::string> files;
   const fs::path pcd = d / "cloud.pcd", ply = d / "cloud.ply";
   if (!exploration::WriteCloudPcd(pcd.string(), r.cloud)) throw std::runtime_error("cannot write " + pcd.string());
-  if (r.cloud.empty()) {
-    // PCL refuses empty clouds: a valid empty PLY by hand
-    std::ofstream out = Open(ply);
-    out << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-  } else if (!exploration::WriteCloudPly(ply.string(), r.cloud)) {
-    throw std::runtime_error("cannot write " + ply.string());
-  }
+  if (!exploration::WriteCloudPly(ply.string(), r.cloud)) throw std::runtime_error("cannot write " + ply.string());
   files = {pcd.string(), ply.string()};
   WriteProgress(d / "progress.csv", r);
   WriteEvents(d / "events.csv", r);

@@ -171,22 +171,21 @@ def start_server(args, log_path, env):
 
 
 def read_pcd(path):
-    """(x, y, z, pad, step) per point of a tactex cloud.pcd (PCL binary:
-    x y z label normal_x normal_y normal_z curvature; label = pad + 1,
-    curvature = step)."""
+    """(x, y, z, pad, step) per point of a tactex cloud.pcd (binary PCD, fields
+    found by name: x y z normal_x normal_y normal_z float32, pad step int32)."""
     import struct
     data = open(path, "rb").read()
     head_end = data.index(b"DATA binary\n") + len(b"DATA binary\n")
     header = dict(line.split(" ", 1) for line in data[:head_end].decode().splitlines() if line and line[0] != "#")
     fields = header["FIELDS"].split()
-    types = header["TYPE"].split()
+    kinds = {("F", "4"): "f", ("I", "4"): "i", ("U", "4"): "I"}
+    fmt = "<" + "".join(kinds[k] for k in zip(header["TYPE"].split(), header["SIZE"].split()))
     n = int(header["POINTS"])
-    fmt = "<" + "".join("I" if t == "U" else "f" for t in types)
     size = struct.calcsize(fmt)
     out = []
     for i in range(n):
         v = dict(zip(fields, struct.unpack_from(fmt, data, head_end + i * size)))
-        out.append((v["x"], v["y"], v["z"], int(v["label"]) - 1, int(v["curvature"])))
+        out.append((v["x"], v["y"], v["z"], v["pad"], v["step"]))
     return out
 
 

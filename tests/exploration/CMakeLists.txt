@@ -1,5 +1,5 @@
 tactex_add_test(tactex_exploration_unit_tests
-  SOURCES field_test.cpp math_test.cpp cloud_eval_test.cpp params_test.cpp paper_test.cpp
+  SOURCES field_test.cpp math_test.cpp cloud_io_test.cpp cloud_eval_test.cpp params_test.cpp paper_test.cpp
   LIBS tactex::exploration)
 if(TARGET tactex::scenes)
   tactex_add_test(tactex_exploration_scene_tests SOURCES paper_grid_test.cpp LIBS tactex::exploration tactex::scenes)

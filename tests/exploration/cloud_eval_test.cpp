@@ -1,13 +1,9 @@
-// Contact cloud files (PCD/PLY) and the ground-truth evaluation.
+// The ground-truth evaluation and the object estimate.
 #include <cmath>
-#include <cstdio>
 #include <random>
-#include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/evaluation.hpp"
 #include "tactex/exploration/object_estimate.hpp"
 
@@ -29,48 +25,6 @@ class SphereTruth : public hal::GroundTruthInterface {
  private:
   double r_;
 };
-
-std::string TempPath(const std::string& ext) {
-  return testing::TempDir() + "tactex_cloud_" + std::to_string(::getpid()) + ext;
-}
-
-std::vector<ContactPoint> SomeCloud() {
-  std::vector<ContactPoint> c;
-  for (int i = 0; i < 50; ++i) {
-    ContactPoint p;
-    p.p_W = Eigen::Vector3d(0.01 * i, -0.002 * i, 0.3);
-    p.pad = i % 7;
-    p.step = 10 * i;
-    p.has_normal = i % 2 == 0;
-    if (p.has_normal) p.n_W = Eigen::Vector3d(0, 0, 1);
-    c.push_back(p);
-  }
-  return c;
-}
-
-TEST(CloudIo, PcdAndPlyRoundTrip) {
-  const auto cloud = SomeCloud();
-  for (const std::string ext : {".pcd", ".ply"}) {
-    const std::string path = TempPath(ext);
-    ASSERT_TRUE(ext == ".pcd" ? WriteCloudPcd(path, cloud) : WriteCloudPly(path, cloud));
-    std::vector<ContactPoint> back;
-    ASSERT_TRUE(ReadCloud(path, &back)) << path;
-    ASSERT_EQ(back.size(), cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      EXPECT_LT((back[i].p_W - cloud[i].p_W).norm(), 1e-6);
-      EXPECT_EQ(back[i].pad, cloud[i].pad);
-      EXPECT_EQ(back[i].step, cloud[i].step);
-      EXPECT_EQ(back[i].has_normal, cloud[i].has_normal);
-    }
-    std::remove(path.c_str());
-  }
-}
-
-TEST(CloudIo, FailsCleanlyOnABadPath) {
-  EXPECT_FALSE(WriteCloudPcd("/nonexistent/dir/x.pcd", SomeCloud()));
-  std::vector<ContactPoint> back;
-  EXPECT_FALSE(ReadCloud("/nonexistent/x.pcd", &back));
-}
 
 TEST(Evaluation, DenseExactCloudIsFullyCoveredAndAccurate) {
   const SphereTruth truth(0.05);
