@@ -36,6 +36,10 @@ if(TARGET tactex_backend_sim)
                --mesh-units mm --pose 0.40,0,0.27,0,0,45 --rpy-deg --steps 600)
   set_tests_properties(apps.explore_an_stl_in_millimetres PROPERTIES TIMEOUT 300)
 endif()
+# a run that ends before the first contact still writes valid, empty cloud files
+add_test(NAME apps.explore_without_contacts_writes_empty_clouds
+  COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_no_contacts --steps 1 --no-contacts
+          -- --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close --steps 1)
 # exploration parameters from a YAML file (nested, arrays, bools and enums by name)
 add_test(NAME apps.explore_reads_a_params_file
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_params_file --steps 100
