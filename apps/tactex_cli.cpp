@@ -544,6 +544,14 @@ int main(int argc, char** argv) {
   fetch->add_option("--out", fetch_out, "output folder: new or empty; required");
   fetch->add_flag("--force", force, "replace the outputs of an earlier run in --out");
 
+  auto* mesh = app.add_subcommand("mesh", "a surface (Poisson) from a run folder's cloud: RUN_DIR/mesh.ply, "
+                                          "its distance to the true surface in report.json");
+  std::string mesh_dir;
+  int mesh_depth = 6;
+  mesh->add_option("run_dir", mesh_dir, "the --out folder of tactex explore")->required()->check(CLI::ExistingDirectory);
+  mesh->add_option("--depth", mesh_depth, "octree depth (2^depth cells across the cloud)")
+      ->capture_default_str()
+      ->check(CLI::Range(4, 10));
   auto* list = app.add_subcommand("list", "services on the domain");
   add_common(list);
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
@@ -587,6 +595,7 @@ int main(int argc, char** argv) {
     }
     if (*status) return Status(c, goal_id);
     if (*fetch) return Fetch(c, goal_id, fetch_out, force);
+    if (*mesh) return cli::MakeMesh(mesh_dir, mesh_depth);
     if (*cancel) return Cancel(c, goal_id, token);
     if (*list) {
       for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos, c.security))

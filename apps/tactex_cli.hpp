@@ -65,6 +65,11 @@ struct RunInfo {
 /// name; throws std::invalid_argument naming the parameter and what it allows.
 std::pair<std::string, double> ParseParamArg(const std::string& arg);
 
+/// `tactex mesh RUN_DIR`: a Poisson surface from RUN_DIR/cloud.pcd into
+/// RUN_DIR/mesh.ply, its distance to the true surface (analytic objects) into
+/// report.json's "surface". Returns the exit status.
+int MakeMesh(const std::string& run_dir, int depth);
+
 /// The file names WriteOutputs writes and tactex_plot.py adds: what --force clears.
 const std::vector<std::string>& OutputFileNames();
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -15,6 +16,8 @@
 #include "tactex/exploration/param_overrides.hpp"
 #include "tactex/exploration/cloud_io.hpp"
 #include "tactex/exploration/params.hpp"
+#include "tactex/exploration/surface.hpp"
+#include "tactex/hal/analytic_ground_truth.hpp"
 #include "tactex/hal/hand_description.hpp"
 #include "tactex/hal/resources.hpp"
 #include "tactex/scenes/scene.hpp"
@@ -192,7 +195,7 @@ std::string ScenesJson() {
 const std::vector<std::string>& OutputFileNames() {
   static const std::vector<std::string> names{"cloud.pcd",   "cloud.ply",        "progress.csv",
                                               "events.csv",  "attractive_remaining.csv", "report.json",
-                                              "joints.csv",
+                                              "joints.csv",  "mesh.ply",
                                               "progress.png", "reconfiguration.png",     "cloud.png"};
   return names;
 }
@@ -243,6 +246,67 @@ std::vector<std::string> WriteOutputs(const std::string& dir, const dds::GoalRes
     files.push_back((d / f).string());
   }
   return files;
+}
+
+int MakeMesh(const std::string& run_dir, int depth) {
+  const fs::path d(run_dir);
+  std::vector<exploration::ContactPoint> cloud;
+  if (!exploration::ReadCloud((d / "cloud.pcd").string(), &cloud))
+    throw std::invalid_argument("mesh: cannot read '" + (d / "cloud.pcd").string() + "' (a run folder of tactex explore)");
+  exploration::SurfaceParams sp;
+  sp.depth = depth;
+  const exploration::SurfaceMesh m = exploration::ReconstructSurface(cloud, sp);
+  const fs::path ply = d / "mesh.ply";
+  if (!exploration::WriteMeshPly(ply.string(), m)) throw std::runtime_error("cannot write " + ply.string());
+  nlohmann::json surface = {{"file", "mesh.ply"},
+                            {"method", "Poisson (PCL), depth " + std::to_string(depth)},
+                            {"points_used", m.points_used},
+                            {"vertices", m.vertices.size()},
+                            {"triangles", m.triangles.size()},
+                            {"mean_distance_mm", nullptr},
+                            {"max_distance_mm", nullptr}};
+  // against the true surface, for an analytic object of report.json
+  nlohmann::json report;
+  const fs::path rj = d / "report.json";
+  {
+    std::ifstream in(rj);
+    if (in) in >> report;
+  }
+  std::string truth = "none (no report.json object)";
+  try {
+    const Replay r = ReadReplay(rj.string());
+    const dds::GoalSpec g = MakeGoal(r.object);
+    if (g.object && g.object->kind != hal::ObjectSpec::Kind::kMesh) {
+      const hal::AnalyticGroundTruth gt(*g.object);
+      double sum = 0.0, worst = 0.0;
+      for (const auto& v : m.vertices) {
+        const double e = std::abs(gt.DistanceToSurface(v));
+        sum += e;
+        worst = std::max(worst, e);
+      }
+      if (!m.vertices.empty()) {
+        surface["mean_distance_mm"] = 1e3 * sum / m.vertices.size();
+        surface["max_distance_mm"] = 1e3 * worst;
+      }
+      truth = hal::ObjectKindName(g.object->kind);
+    } else {
+      truth = "none (a mesh object: no analytic surface)";
+    }
+  } catch (const std::exception& e) {
+    truth = std::string("none (") + e.what() + ")";
+  }
+  if (report.is_object()) {
+    report["surface"] = surface;
+    std::ofstream out = Open(rj);
+    out << report.dump(2) << '\n';
+  }
+  std::cout << ply.string() << ": " << m.vertices.size() << " vertices, " << m.triangles.size() << " triangles from "
+            << m.points_used << " contacts with a normal";
+  if (!surface["mean_distance_mm"].is_null())
+    std::cout << "; distance to the true " << truth << ": mean " << surface["mean_distance_mm"].get<double>()
+              << " mm, max " << surface["max_distance_mm"].get<double>() << " mm";
+  std::cout << "\n";
+  return 0;
 }
 
 }  // namespace tactex::cli

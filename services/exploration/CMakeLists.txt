@@ -1,4 +1,4 @@
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search surface)
 
 add_library(tactex_exploration SHARED
   src/types.cpp
@@ -19,15 +19,16 @@ add_library(tactex_exploration SHARED
   src/object_estimate.cpp
   src/evaluation.cpp
   src/cloud_io.cpp
+  src/surface.cpp
 )
 tactex_layer_library(tactex_exploration exploration)
-# PCL stays private: only evaluation and cloud_io include it
+# PCL stays private: only evaluation, cloud_io and surface include it
 target_include_directories(tactex_exploration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(tactex_exploration PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(tactex_exploration
   PUBLIC tactex::hal
   PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
-          ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+          ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SURFACE_LIBRARIES})
 
 if(TACTEX_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

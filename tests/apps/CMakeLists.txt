@@ -40,6 +40,10 @@ endif()
 add_test(NAME apps.explore_without_contacts_writes_empty_clouds
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_no_contacts --steps 1 --no-contacts
           -- --local --backend stub --backend-options "{time_scale: 0}" --scene sphere_r50_close --steps 1)
+# a surface from the cloud (Poisson), within 2 mm of the stub's sphere on average
+add_test(NAME apps.mesh_of_an_explored_sphere
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mesh_test.py ${_tactex} ${CMAKE_BINARY_DIR}/mesh_sphere)
+set_tests_properties(apps.mesh_of_an_explored_sphere PROPERTIES TIMEOUT 300)
 # exploration parameters from a YAML file (nested, arrays, bools and enums by name)
 add_test(NAME apps.explore_reads_a_params_file
   COMMAND ${_report_test} ${CMAKE_BINARY_DIR}/stub_params_file --steps 100
