@@ -4,7 +4,8 @@ if(TARGET tactex_dds)
   find_package(nlohmann_json 3 REQUIRED)
 
   add_executable(tactex-server ${CMAKE_CURRENT_SOURCE_DIR}/tactex_server.cpp)
-  target_link_libraries(tactex-server PRIVATE tactex::dds tactex_version Threads::Threads)
+  find_package(spdlog REQUIRED)
+  target_link_libraries(tactex-server PRIVATE tactex::dds tactex_version spdlog::spdlog Threads::Threads)
 
   add_executable(tactex
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli.cpp

@@ -8,19 +8,35 @@
 #include <mutex>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include "tactex_version.hpp"
 #include "tactex/dds/exploration_service.hpp"
 
 namespace {
 
-void Log(const std::string& line) {
-  static std::mutex m;
-  std::lock_guard<std::mutex> lock(m);
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%F %T", std::localtime(&t));
-  std::cerr << buf << " " << line << std::endl;
+// one line per event on stderr: local time, level, text (spdlog, thread-safe)
+std::shared_ptr<spdlog::logger> Logger() {
+  static std::shared_ptr<spdlog::logger> l = [] {
+    auto logger = spdlog::stderr_logger_mt("tactex-server");
+    logger->set_pattern("%Y-%m-%d %H:%M:%S %l %v");
+    logger->flush_on(spdlog::level::trace);
+    return logger;
+  }();
+  return l;
+}
+
+void Log(const std::string& line) { Logger()->info(line); }
+
+spdlog::level::level_enum SpdLevel(tactex::dds::LogLevel l) {
+  switch (l) {
+    case tactex::dds::LogLevel::kDebug: return spdlog::level::debug;
+    case tactex::dds::LogLevel::kInfo: return spdlog::level::info;
+    case tactex::dds::LogLevel::kWarn: return spdlog::level::warn;
+    case tactex::dds::LogLevel::kError: return spdlog::level::err;
+  }
+  return spdlog::level::info;
 }
 
 }  // namespace
@@ -32,6 +48,7 @@ int main(int argc, char** argv) {
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;
   bool no_ros2 = false;
+  std::string log_level = "info";
   app.add_option("--config", config_file, "service YAML config file")->check(CLI::ExistingFile);
   app.add_option("--backend", backend, "backend plugin: sim (default) or stub");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -52,10 +69,15 @@ int main(int argc, char** argv) {
                  "DDS Security: this service's directory from scripts/make_security.sh (authentication, access "
                  "control, encryption); without it anyone on the domain can join")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--log-level", log_level,
+                 "the least important lines shown: debug, info (what the service does; default), warn (what to "
+                 "act on: dropped samples, refused requests), error, off")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error", "off"}));
   app.add_flag("--no-ros2", no_ros2,
                "no ROS 2 face (the Explore action, PointCloud2 contacts, /joint_states: docs/PROTOCOL.md); "
                "config key ros2_face");
   CLI11_PARSE(app, argc, argv);
+  Logger()->set_level(log_level == "error" ? spdlog::level::err : spdlog::level::from_str(log_level));
 
   // SIGINT/SIGTERM are taken by sigwait below, never by a handler in some thread
   sigset_t signals;
@@ -83,13 +105,15 @@ int main(int argc, char** argv) {
       if (xdg && *xdg) cfg.state_dir = std::string(xdg) + "/tactex";
       else if (home && *home) cfg.state_dir = std::string(home) + "/.local/state/tactex";
     }
-    tactex::dds::ExplorationService service(cfg, Log);
+    tactex::dds::ExplorationService service(
+        cfg, tactex::dds::ExplorationService::LeveledLogFn(
+                 [](tactex::dds::LogLevel l, const std::string& s) { Logger()->log(SpdLevel(l), s); }));
     service.Start();
     if (cfg.ros2_face && cfg.security_dir.empty())
       Log("ROS 2 face: action /tactex/" + cfg.service_name + "/explore, PointCloud2 /tactex/" + cfg.service_name +
           "/contacts, /joint_states (--no-ros2 turns it off)");
     if (cfg.security_dir.empty())
-      Log("DDS Security is off: any participant on domain " + std::to_string(cfg.domain_id) +
+      Logger()->warn("DDS Security is off: any participant on domain " + std::to_string(cfg.domain_id) +
           " can read every topic of this service (--security DIR turns it on)");
     int sig = 0;
     sigwait(&signals, &sig);

@@ -13,7 +13,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libsqlite3-dev libssl-dev openssl
   libgtest-dev libgmock-dev libbenchmark-dev strace
   cyclonedds-dev cyclonedds-tools python3-rosidl python3-empy python3-lark
-  libassimp-dev
+  libassimp-dev libspdlog-dev
   python3 python3-matplotlib python3-numpy
 )
 

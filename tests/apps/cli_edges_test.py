@@ -145,6 +145,21 @@ def main():
     r = run([tactex, "explore", "--local", "--scene", "sphere_r50_close", "--outt", os.path.join(work, "t")])
     check(r.returncode != 0 and "--outt" in r.stderr + r.stdout, f"--outt: {r.stderr!r}")
 
+    # tactex-server --log-level warn: only what to act on, each line with its level
+    server = os.path.join(build, "apps", "tactex-server")
+    env = dict(os.environ, TACTEX_DDS_LOCALHOST="1")
+    p = subprocess.Popen([server, "--backend", "stub", "--domain", str(1 + os.getpid() % 200), "--name",
+                          f"edge-{os.getpid()}", "--state-dir", "none", "--log-level", "warn"],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    time.sleep(3)
+    p.send_signal(2)
+    out = p.communicate(timeout=30)[0]
+    lines = [l for l in out.splitlines() if l.strip()]
+    check(lines and all(" warning " in l or " error " in l for l in lines), f"--log-level warn printed: {lines!r}")
+    check(any("ROS 2 face off" in l for l in lines), f"--log-level warn: no warning about the ROS 2 face: {lines!r}")
+    r = run([server, "--log-level", "loud"], timeout=30)
+    check(r.returncode != 0 and "loud" in r.stderr + r.stdout, "--log-level loud was taken")
+
     # --version on every program
     for prog in [os.path.join(build, "apps", "tactex"), os.path.join(build, "apps", "tactex-server"),
                  os.path.join(build, "apps", "tactex-hal-demo"),

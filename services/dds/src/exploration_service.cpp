@@ -4,7 +4,7 @@
 
 namespace tactex::dds {
 
-ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::move(config)), log_(std::move(log)),
+ExplorationService::Impl::Impl(ServiceConfig config, LeveledLogFn log) : config_(std::move(config)), log_(std::move(log)),
     loader_(config_.plugin_paths),
     goals_(detail::DispatchLimits::From(config_)) {
   config_.Validate();
@@ -28,7 +28,7 @@ ExplorationService::Impl::Impl(ServiceConfig config, LogFn log) : config_(std::m
   if (config_.ros2_face && !detail::IsRos2NameToken(config_.service_name)) {
     // its names are /tactex/<service>/...: ROS 2 allows letters, digits and '_' in a name token
     config_.ros2_face = false;
-    Log("ROS 2 face off: the service name '" + config_.service_name +
+    Warn("ROS 2 face off: the service name '" + config_.service_name +
         "' is not a ROS 2 name token (letters, digits and '_', not starting with a digit)");
   }
   if (config_.ros2_face && !config_.security_dir.empty()) {
@@ -78,7 +78,7 @@ void ExplorationService::Impl::CreateEndpoints() {
   if (config_.ros2_face) {
     ros2_ = std::make_unique<detail::Ros2Face>(
         *endpoints_->part, config_, instance_, *hand_, [this] { NotifyDispatcher(); },
-        [this](const std::string& line) { Log(line); });
+        [this](const std::string& line) { Warn(line); });
     publisher_->SetTap(ros2_.get());
   }
 }
@@ -181,11 +181,11 @@ void ExplorationService::Impl::LogDroppedSamples() {
     stats_.malformed_samples = all;
   }
   if (xcdr2 > logged_xcdr2_)
-    Log("dropped " + std::to_string(xcdr2 - logged_xcdr2_) +
+    Warn("dropped " + std::to_string(xcdr2 - logged_xcdr2_) +
         " sample(s) written in XCDR2: tactex reads XCDR1 (plain CDR) only; set the peer writer's data "
         "representation to XCDR1 (docs/PROTOCOL.md, data representation)");
   if (all - xcdr2 > logged_malformed_)
-    Log("dropped " + std::to_string(all - xcdr2 - logged_malformed_) + " malformed sample(s) (not the CDR of their type)");
+    Warn("dropped " + std::to_string(all - xcdr2 - logged_malformed_) + " malformed sample(s) (not the CDR of their type)");
   logged_xcdr2_ = xcdr2;
   logged_malformed_ = all - xcdr2;
 }
@@ -386,7 +386,7 @@ void ExplorationService::Impl::SweepRetention() {
     try {
       store_->Prune(config_.max_retained_goals, config_.result_retention_s);
     } catch (const std::exception& e) {
-      Log(std::string("goal state store: ") + e.what());
+      Error(std::string("goal state store: ") + e.what());
     }
   }
   goals_.Sweep(now);
@@ -413,7 +413,21 @@ ServiceDescription ExplorationService::Impl::Describe() {
 }
 
 
+const char* LogLevelName(LogLevel l) {
+  switch (l) {
+    case LogLevel::kDebug: return "debug";
+    case LogLevel::kInfo: return "info";
+    case LogLevel::kWarn: return "warn";
+    case LogLevel::kError: return "error";
+  }
+  return "info";
+}
+
 ExplorationService::ExplorationService(ServiceConfig config, LogFn log)
+    : impl_(std::make_unique<Impl>(std::move(config),
+                                   log ? LeveledLogFn([log](LogLevel, const std::string& s) { log(s); })
+                                       : LeveledLogFn())) {}
+ExplorationService::ExplorationService(ServiceConfig config, LeveledLogFn log)
     : impl_(std::make_unique<Impl>(std::move(config), std::move(log))) {}
 ExplorationService::~ExplorationService() = default;
 void ExplorationService::Start() { impl_->Start(); }

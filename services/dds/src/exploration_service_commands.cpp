@@ -61,7 +61,7 @@ void ExplorationService::Impl::HandleCommand(const msg::GoalCommand& m, const de
       st.code = ReasonCode::kNotOwner;
       st.message = "cancel: only the client that sent goal " + ToString(id) + " can cancel it (its cancel token)";
       publisher_->Reply(st, from, m.request_id());
-      Log("cancel of goal " + ToString(id) + " by " + from + " REJECTED (not_owner)");
+      Warn("cancel of goal " + ToString(id) + " by " + from + " REJECTED (not_owner)");
       return;
     }
     CancelRecord(rec, false);

@@ -43,21 +43,23 @@ namespace fdds = eprosima::fastdds::dds;
 
 class ExplorationService::Impl {
  public:
-  Impl(ServiceConfig config, LogFn log);
+  Impl(ServiceConfig config, LeveledLogFn log);
   ~Impl() { Stop(); }
   void Start();
   void Stop();
 
   ServiceConfig config_;
-  LogFn log_;
+  LeveledLogFn log_;
   std::atomic<bool> running_{false};
   mutable std::mutex stats_mutex_;
   ServiceStats stats_;
 
  private:
-  void Log(const std::string& s) const {
-    if (log_) log_("[" + config_.service_name + "] " + s);
+  void Log(const std::string& s, LogLevel level = LogLevel::kInfo) const {
+    if (log_) log_(level, "[" + config_.service_name + "] " + s);
   }
+  void Warn(const std::string& s) const { Log(s, LogLevel::kWarn); }
+  void Error(const std::string& s) const { Log(s, LogLevel::kError); }
   void ProbeBackend();
   void CreateEndpoints();
   // dispatcher

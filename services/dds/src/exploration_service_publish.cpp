@@ -5,7 +5,7 @@
 namespace tactex::dds {
 
 void ExplorationService::Impl::CountFailedWrite(const std::string& what) {
-  Log("DataWriter refused the " + what);
+  Warn("DataWriter refused the " + what);
   std::lock_guard<std::mutex> lock(stats_mutex_);
   ++stats_.failed_writes;
 }
@@ -46,7 +46,7 @@ void ExplorationService::Impl::StoreEnded(const RecordPtr& rec, const GoalResult
     store_->Ended(rec->id, r.state, r.code, r.message, result_cdr);
     store_->Prune(config_.max_retained_goals, config_.result_retention_s);
   } catch (const std::exception& e) {
-    Log(std::string("goal state store: ") + e.what());
+    Error(std::string("goal state store: ") + e.what());
   }
 }
 
@@ -55,7 +55,7 @@ std::optional<detail::GoalStore::Row> ExplorationService::Impl::FindStored(const
   try {
     return store_->Find(id);
   } catch (const std::exception& e) {
-    Log(std::string("goal state store: ") + e.what());
+    Error(std::string("goal state store: ") + e.what());
     return std::nullopt;
   }
 }
@@ -122,7 +122,7 @@ void ExplorationService::Impl::Checkpoint(const RecordPtr& rec, bool force) {
   try {
     store_->Checkpoint(rec->id, cdr);
   } catch (const std::exception& e) {
-    Log(std::string("goal state store: ") + e.what());
+    Error(std::string("goal state store: ") + e.what());
   }
   rec->checkpointed_at = now;
   rec->checkpointed_contacts = rec->contacts.size();

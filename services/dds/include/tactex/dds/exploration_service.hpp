@@ -21,12 +21,21 @@ struct ServiceStats {
 /// The DDS exploration service: takes goals, runs each in its own backend
 /// instance (in a worker process or a thread, ServiceConfig::goal_isolation), publishes status, progress, cloud chunks, events and
 /// results. Fast DDS stays behind the pimpl.
+/// How much a service log line matters: kInfo what it does (goals accepted,
+/// ended), kWarn what a user or a peer should act on (dropped samples, refused
+/// requests, a face switched off), kError what it could not do (its store).
+enum class LogLevel : std::uint8_t { kDebug = 0, kInfo, kWarn, kError };
+const char* LogLevelName(LogLevel l);
+
 class ExplorationService {
  public:
   using LogFn = std::function<void(const std::string&)>;
+  using LeveledLogFn = std::function<void(LogLevel, const std::string&)>;
   /// Validates the config (throws std::invalid_argument) and loads the hand
-  /// model; nothing is published until Start().
+  /// model; nothing is published until Start(). `log` gets every line
+  /// (LogFn: without its level).
   explicit ExplorationService(ServiceConfig config, LogFn log = {});
+  ExplorationService(ServiceConfig config, LeveledLogFn log);
   ~ExplorationService();  ///< Stop()s
   ExplorationService(const ExplorationService&) = delete;
   ExplorationService& operator=(const ExplorationService&) = delete;
