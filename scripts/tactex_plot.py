@@ -3,16 +3,34 @@
 
 usage: tactex_plot.py OUTDIR
 
-Reads OUTDIR/progress.csv, OUTDIR/events.csv, OUTDIR/cloud.pcd,
-OUTDIR/attractive_remaining.csv and OUTDIR/report.json when present, and writes
-OUTDIR/progress.png (contacts and visited attractive sources per step),
-OUTDIR/reconfiguration.png (filtered nu_rcp, nu_tcp, thresholds, start/end
-marks) and OUTDIR/cloud.png (final cloud from three viewpoints: P_r blue,
-remaining P_a red, the true surface faintly where known). Renders headless.
+Reads OUTDIR/progress.csv, events.csv, cloud.pcd, attractive_remaining.csv and
+report.json (those present) and writes, in OUTDIR:
+
+  progress.png         contacts per step (top); attractive sources per step
+                       (bottom): visited so far, remaining |P_a|, created (the
+                       initial grid, report.json attractive_initial, plus the
+                       refinements, marked by dotted lines)
+  reconfiguration.png  filtered nu_rcp and nu_tcp [m/s], the deadlock thresholds,
+                       the small and large reconfigurations shaded
+  cloud.png            the final cloud from three viewpoints [mm]: P_r (contacts)
+                       blue, remaining P_a red, the true surface faintly
+  cloud_error.png      the contacts coloured by their distance to the true
+                       surface [mm] (signed, outside > 0, for the primitives;
+                       unsigned for an OBJ mesh), two viewpoints, a colour bar
+  cloud_pads.png       the contacts coloured by the pad that made them
+                       (report.json pad names), two viewpoints
+  coverage.png         the fraction of the true surface within 5 mm of a contact
+                       as the contacts accumulate, against step and simulated time
+  coverage.csv         that curve: step, time_s, contacts, coverage_5mm
+
+Every step axis carries the simulated time [s] on top (progress.csv's time_s).
+The true surface is the report's object (tactex_truth.py): a mesh only if its
+file is an OBJ; otherwise the figures say that it is not drawn. Coverage uses
+5000 area-uniform surface samples (report.json's coverage_5mm: 20 000, so the
+two agree within about 0.01). Renders headless.
 """
 import csv
 import json
-import math
 import os
 import sys
 
@@ -20,6 +38,18 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tactex_truth import Truth  # noqa: E402
+
+FIGURES = ("progress.png", "reconfiguration.png", "cloud.png", "cloud_error.png", "cloud_pads.png",
+           "coverage.png", "coverage.csv")
+COVER_RADIUS = 0.005   # [m], report.json's coverage_5mm
+COVER_SAMPLES = 5000
+DPI = 150
 
 
 def read_csv(path):
@@ -37,13 +67,13 @@ def column(rows, *names, cast=float):
 
 
 def read_pcd(path):
-    """x, y, z of a PCD file (ascii or binary, as PCL writes them)."""
+    """The fields of a PCD file (ascii or binary, as PCL writes them) by name, float arrays."""
     with open(path, "rb") as f:
         header = {}
         while True:
             line = f.readline()
             if not line:
-                return np.zeros((0, 3))
+                return {c: np.zeros(0) for c in "xyz"}
             parts = line.decode("latin-1").split()
             if not parts or parts[0].startswith("#"):
                 continue
@@ -53,160 +83,333 @@ def read_pcd(path):
         fields, n = header["FIELDS"], int(header["POINTS"][0])
         if header["DATA"][0] == "ascii":
             rows = np.loadtxt(f, ndmin=2) if n else np.zeros((0, len(fields)))
-            return rows[:, [fields.index(c) for c in "xyz"]]
+            return {name: rows[:, i].astype(float) for i, name in enumerate(fields)}
         if header["DATA"][0] != "binary":
             raise ValueError("%s: compressed PCD is not supported" % path)
         kinds = {"F": "f", "U": "u", "I": "i"}
         dtype = np.dtype([(name, "<%s%s" % (kinds[t], sz)) for name, t, sz in
                           zip(fields, header["TYPE"], header["SIZE"])])
         data = np.frombuffer(f.read(n * dtype.itemsize), dtype=dtype, count=n)
-        return np.stack([data["x"], data["y"], data["z"]], -1).astype(float)
+        return {name: data[name].astype(float) for name in fields}
 
 
-def read_points(outdir):
-    """Points of the contact cloud (cloud.pcd as written by tactex)."""
-    path = os.path.join(outdir, "cloud.pcd")
-    return read_pcd(path) if os.path.exists(path) else np.zeros((0, 3))
+class Run:
+    """What the figures need of one output folder."""
+
+    def __init__(self, outdir):
+        self.dir = outdir
+        path = os.path.join(outdir, "report.json")
+        self.report = json.load(open(path)) if os.path.exists(path) else {}
+        self.prog = read_csv(os.path.join(outdir, "progress.csv"))
+        self.events = read_csv(os.path.join(outdir, "events.csv"))
+        pcd = os.path.join(outdir, "cloud.pcd")
+        self.cloud = read_pcd(pcd) if os.path.exists(pcd) else {c: np.zeros(0) for c in "xyz"}
+        self.pts = np.stack([self.cloud[c] for c in "xyz"], -1).reshape(-1, 3)
+        pa = read_csv(os.path.join(outdir, "attractive_remaining.csv"))
+        self.pa = np.array([[float(r[c]) for c in "xyz"] for r in pa]).reshape(-1, 3)
+        obj = self.report.get("object")
+        self.truth = Truth(obj, outdir) if obj else None
+        self.steps = column(self.prog, "step")
+        self.times = column(self.prog, "time_s")
+        if self.times is None and self.steps is not None:
+            self.times = self.steps * self.report.get("params", {}).get("control_period", 0.04)
+
+    @property
+    def name(self):
+        return self.report.get("scene") or os.path.basename(os.path.normpath(self.dir))
+
+    def truth_note(self):
+        if self.truth is None:
+            return "no ground truth (report.json has no object)"
+        return self.truth.note
+
+    def time_at(self, steps):
+        return np.interp(steps, self.steps, self.times)
+
+    def save(self, fig, name):
+        fig.savefig(os.path.join(self.dir, name), dpi=DPI)
+        plt.close(fig)
 
 
-def surface_points(obj):
-    """A faint sampling of the true surface for analytic objects."""
-    if not obj:
-        return None
-    kind = obj.get("kind")
-    pose = obj.get("pose", [0, 0, 0, 0, 0, 0])
-    x, y, z, roll, pitch, yaw = pose
-    cr, sr, cp, sp, cy, sy = map(lambda f, a: f(a), [math.cos, math.sin] * 3,
-                                 [roll, roll, pitch, pitch, yaw, yaw])
-    R = np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                  [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                  [-sp, cp * sr, cp * cr]])
-    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 40), np.linspace(0, np.pi, 20))
-    if kind == "sphere":
-        r = obj["radius"]
-        p = np.stack([r * np.cos(u) * np.sin(v), r * np.sin(u) * np.sin(v), r * np.cos(v)], -1)
-    elif kind in ("cylinder", "capsule"):
-        r, h = obj["radius"], obj["length"] / 2
-        t = np.linspace(-h, h, 20)
-        uu, tt = np.meshgrid(np.linspace(0, 2 * np.pi, 40), t)
-        p = np.stack([r * np.cos(uu), r * np.sin(uu), tt], -1)
-    else:
-        return None
-    p = p.reshape(-1, 3) @ R.T + np.array([x, y, z])
-    return p
-
-
-def plot_progress(outdir, prog, report):
-    steps = column(prog, "step")
-    contacts = column(prog, "contacts")
-    remaining = column(prog, "attractive_remaining")
-    if steps is None:
+def time_axis(ax, run):
+    """Simulated time [s] along the top of a step axis (which starts at step 0)."""
+    if run.steps is None or len(run.steps) < 2:
         return
-    fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(steps, contacts, color="tab:blue", label="contacts")
-    ax.set_xlabel("step")
-    ax.set_ylabel("contacts", color="tab:blue")
+    ax.set_xlim(0, run.steps[-1] * 1.02)
+    # time is linear in step (one control period each, after the approach)
+    slope, t0 = np.polyfit(run.steps, run.times, 1)
+    if slope <= 0:
+        return
+    top = ax.secondary_xaxis("top", functions=(lambda s: t0 + slope * s, lambda t: (t - t0) / slope))
+    top.set_xlabel("simulated time [s]")
+
+
+def plot_progress(run):
+    contacts = column(run.prog, "contacts")
+    remaining = column(run.prog, "attractive_remaining")
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    ax.plot(run.steps, contacts, color="tab:blue", label="contacts (points in P_r)")
+    ax.set_ylabel("contacts")
+    ax.legend(loc="upper left", fontsize=8)
+    time_axis(ax, run)
     if remaining is not None and len(remaining):
-        initial = report.get("attractive_initial", remaining[0])
-        # visited = every source consumed so far; the grid refinement adds
-        # sources (|P_a| rises), marked by a dotted line, so count decreases only
-        drops = np.maximum(-np.diff(np.concatenate(([initial], remaining))), 0)
-        visited = np.cumsum(drops)
-        ax2 = ax.twinx()
-        ax2.plot(steps, visited, color="tab:red", label="visited attractive sources")
-        rises = np.nonzero(np.diff(remaining) > 0)[0]
-        for i, k in enumerate(rises):
-            ax2.axvline(steps[k + 1], color="tab:red", linestyle=":", linewidth=1,
-                        label="grid refined" if i == 0 else None)
-        if len(rises):
-            ax2.legend(loc="lower right", fontsize=8)
-        ax2.set_ylabel("visited attractive sources", color="tab:red")
-        ax2.set_ylim(0, max(float(visited[-1]), initial, 1))
-    ax.set_title("Exploration progress: %s" % report.get("scene", os.path.basename(outdir)))
+        initial = run.report.get("attractive_initial", remaining[0])
+        # remaining falls as sources are visited and rises where the grid is
+        # refined: visited = the falls so far, created = the grid + the rises
+        change = np.diff(np.concatenate(([initial], remaining)))
+        visited, created = np.cumsum(np.maximum(-change, 0)), initial + np.cumsum(np.maximum(change, 0))
+        bx.plot(run.steps, created, color="gray", ls="--", lw=1,
+                label="created: initial grid (%d) + refinements" % initial)
+        bx.plot(run.steps, remaining, color="tab:red", label="remaining |P_a| (%d at the end)" % remaining[-1])
+        bx.plot(run.steps, visited, color="black", label="visited (%d at the end)" % visited[-1])
+        for i, k in enumerate(np.nonzero(change[1:] > 0)[0]):
+            bx.axvline(run.steps[k + 1], color="tab:red", ls=":", lw=1, label="grid refined" if i == 0 else None)
+        if created[-1] > 3 * max(initial, 1):
+            bx.set_yscale("log")  # a refined grid dwarfs the initial one
+        else:
+            bx.set_ylim(0, 1.05 * max(created.max(), 1))
+        bx.legend(loc="best", fontsize=8)
+    bx.set_ylabel("attractive sources")
+    bx.set_xlabel("step (control period %g s)" % run.report.get("params", {}).get("control_period", 0.04))
+    ax.set_title("Exploration progress: %s" % run.name)
     fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "progress.png"), dpi=110)
-    plt.close(fig)
+    run.save(fig, "progress.png")
 
 
-def plot_reconfiguration(outdir, prog, events, report):
-    steps = column(prog, "step")
-    nu_tcp = column(prog, "nu_tcp", "nu_tcp_mps")
-    nu_rcp = column(prog, "nu_rcp", "nu_rcp_mps")
-    if steps is None or nu_tcp is None:
-        return
-    fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(steps, nu_rcp, color="tab:blue", lw=0.8, label=r"$\nu_{rcp}$")
-    ax.plot(steps, nu_tcp, color="tab:red", lw=0.8, label=r"$\nu_{tcp}$")
-    th = report.get("thresholds", {})
+RECONFIGURATION_STYLES = {"small": ("turquoise", "small reconfiguration"), "large": ("orange", "large reconfiguration")}
+
+
+def plot_reconfiguration(run):
+    nu_tcp = column(run.prog, "nu_tcp", "nu_tcp_mps")
+    nu_rcp = column(run.prog, "nu_rcp", "nu_rcp_mps")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    if nu_tcp is not None:
+        ax.plot(run.steps, nu_rcp, color="tab:blue", lw=0.8, label=r"$\nu_{rcp}$ (filtered)")
+        ax.plot(run.steps, nu_tcp, color="tab:red", lw=0.8, label=r"$\nu_{tcp}$ (filtered)")
+    th = run.report.get("thresholds", {})
     styles = {"nu_tcp_min": ("black", r"$\nu_{tcp}^{min}$"), "nu_rcp_min": ("dimgray", r"$\nu_{rcp}^{min}$"),
               "nu_tcp_max": ("green", r"$\nu_{tcp}^{max}$"), "nu_rcp2_min": ("blue", r"$\nu_{rcp,2}^{min}$")}
     for key, (color, label) in styles.items():
         if key in th:
-            ax.axhline(th[key], color=color, lw=0.8, ls="--", label=label)
-    for e in events:
-        kind = e.get("kind", "")
-        s = float(e.get("step", 0))
-        if kind.endswith("start"):
-            ax.axvline(s, color="turquoise", lw=0.6)
-        elif kind.endswith("end"):
-            ax.axvline(s, color="black", lw=0.6)
+            ax.axhline(th[key], color=color, lw=0.8, ls="--", label="%s = %g m/s" % (label, th[key]))
+    # a start and its end shaded; a start without an end runs to the last step
+    counts, open_at = {"small": 0, "large": 0}, {}
+    last = run.steps[-1] if run.steps is not None and len(run.steps) else 0
+    for e in run.events + [{"kind": k + "_end", "step": last} for k in ("small", "large")]:
+        size, _, edge = e.get("kind", "").partition("_")
+        if size not in counts:
+            continue
+        if edge == "start":
+            open_at[size] = float(e["step"])
+        elif size in open_at:
+            color, label = RECONFIGURATION_STYLES[size]
+            ax.axvspan(open_at.pop(size), float(e["step"]), color=color, alpha=0.35, lw=0,
+                       label=label if counts[size] == 0 else None)
+            counts[size] += 1
     ax.set_xlabel("step")
     ax.set_ylabel("filtered speed [m/s]")
-    ax.set_title("Reconfiguration progress (%d reconfigurations)" %
-                 sum(1 for e in events if e.get("kind", "").endswith("start")))
-    ax.legend(fontsize=7, loc="upper right")
+    time_axis(ax, run)
+    ax.set_title("Reconfigurations: %d small, %d large" % (counts["small"], counts["large"]))
+    ax.legend(fontsize=7, loc="upper right", ncol=2)
     fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "reconfiguration.png"), dpi=110)
-    plt.close(fig)
+    run.save(fig, "reconfiguration.png")
 
 
-def plot_cloud(outdir, report):
-    pts = read_points(outdir)
-    pa = read_csv(os.path.join(outdir, "attractive_remaining.csv"))
-    pa = np.array([[float(r["x"]), float(r["y"]), float(r["z"])] for r in pa]) if pa else np.zeros((0, 3))
-    surf = surface_points(report.get("object"))
-    fig = plt.figure(figsize=(12, 4.2))
-    for i, (elev, azim) in enumerate([(20, -60), (20, 30), (-30, 120)]):
-        ax = fig.add_subplot(1, 3, i + 1, projection="3d")
-        if surf is not None:
-            ax.scatter(*surf.T, s=0.5, c="lightgray", alpha=0.3)
-        if len(pts):
-            ax.scatter(*pts.T, s=1.5, c="tab:blue", label="P_r (contacts)")
+def cube_limits(ax, *clouds):
+    """Equal scale on the three axes, around everything drawn [mm]."""
+    every = np.vstack([c for c in clouds if c is not None and len(c)] or [np.zeros((1, 3))])
+    lo, hi = every.min(0), every.max(0)
+    c, r = (lo + hi) / 2, max((hi - lo).max() / 2 * 1.05, 20.0)
+    ax.set_xlim(c[0] - r, c[0] + r)
+    ax.set_ylim(c[1] - r, c[1] + r)
+    ax.set_zlim(c[2] - r, c[2] + r)
+    ax.set_box_aspect((1, 1, 1))
+
+
+def axes_3d(fig, rows, cols, i, elev, azim):
+    ax = fig.add_subplot(rows, cols, i, projection="3d")
+    ax.view_init(elev=elev, azim=azim)
+    for label, axis in (("x [mm]", ax.set_xlabel), ("y [mm]", ax.set_ylabel), ("z [mm]", ax.set_zlabel)):
+        axis(label, fontsize=7, labelpad=-2)
+    ax.tick_params(labelsize=6, pad=-1)
+    ax.computed_zorder = False  # draw in zorder: the surface under P_a under the contacts
+    return ax
+
+
+def draw_truth(ax, run):
+    """The true surface, faint; its triangles [mm] (None if not known)."""
+    if run.truth is None or not run.truth.known:
+        return None
+    tris = run.truth.triangles() * 1000
+    ax.add_collection3d(Poly3DCollection(tris, facecolor=(0.6, 0.6, 0.6, 0.10), edgecolor=(0.4, 0.4, 0.4, 0.08),
+                                         linewidths=0.2, zorder=1))
+    return tris.reshape(-1, 3)
+
+
+TRUTH_PATCH = Patch(facecolor=(0.6, 0.6, 0.6, 0.3), edgecolor="gray", label="true surface")
+VIEWS = [(20, -60), (20, 30), (-30, 120)]
+
+
+def plot_cloud(run):
+    fig = plt.figure(figsize=(12, 4.6))
+    pts, pa = run.pts * 1000, run.pa * 1000
+    for i, (elev, azim) in enumerate(VIEWS):
+        ax = axes_3d(fig, 1, 3, i + 1, elev, azim)
+        surf = draw_truth(ax, run)
         if len(pa):
-            ax.scatter(*pa.T, s=12, c="tab:red", label="P_a remaining")
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_box_aspect((1, 1, 1))
-        every = np.vstack([p for p in (pts, pa) if len(p)]) if (len(pts) or len(pa)) else np.zeros((1, 3))
-        c, r = every.mean(0), max(np.ptp(every, 0).max() / 2, 0.02)
-        ax.set_xlim(c[0] - r, c[0] + r)
-        ax.set_ylim(c[1] - r, c[1] + r)
-        ax.set_zlim(c[2] - r, c[2] + r)
-        ax.tick_params(labelsize=6)
-        if i == 0 and (len(pts) or len(pa)):
-            ax.legend(fontsize=7, loc="upper left")
-    left = len(pa) if len(pa) else report.get("attractive_remaining", 0)
-    fig.suptitle("Final cloud: %d contacts (P_r, blue), %d attractive sources left (P_a, red)" % (len(pts), left))
+            ax.scatter(*pa.T, s=3, c="tab:red", alpha=0.35, lw=0, depthshade=False, zorder=2)
+        if len(pts):
+            ax.scatter(*pts.T, s=2, c="tab:blue", lw=0, depthshade=False, zorder=3)
+        cube_limits(ax, pts, pa, surf)
+    handles = [Line2D([], [], ls="", marker="o", ms=4, color="tab:blue", label="P_r: contacts (%d)" % len(pts)),
+               Line2D([], [], ls="", marker="o", ms=5, color="tab:red",
+                      label="P_a: attractive sources left (%d)" % len(pa))]
+    if run.truth is not None and run.truth.known:
+        handles.append(TRUTH_PATCH)
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8)
+    note = run.truth_note()
+    fig.suptitle("Final cloud: %s%s" % (run.name, " (%s)" % note if note else ""))
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    run.save(fig, "cloud.png")
+
+
+def plot_cloud_error(run):
+    fig = plt.figure(figsize=(10, 4.8))
+    pts = run.pts * 1000
+    known = run.truth is not None and run.truth.known
+    d = run.truth.distance(run.pts) * 1000 if known and len(pts) else np.zeros(len(pts))
+    signed = known and run.truth.signed
+    v = max(float(np.percentile(np.abs(d), 98)) if len(d) else 0.0, 0.5)
+    cmap, lim = ("RdBu_r", (-v, v)) if signed else ("viridis", (0, v))
+    for i, (elev, azim) in enumerate(VIEWS[:2]):
+        ax = axes_3d(fig, 1, 2, i + 1, elev, azim)
+        surf = draw_truth(ax, run)
+        # a thin dark rim keeps the near-zero (pale) colours visible on the grey surface
+        sc = None if not len(pts) else ax.scatter(*pts.T, s=6, c=d if known else "tab:blue", cmap=cmap, vmin=lim[0], vmax=lim[1],
+                        edgecolors=(0, 0, 0, 0.5), linewidths=0.2, depthshade=False, zorder=3)
+        cube_limits(ax, pts, surf)
+    if known and sc is not None:
+        what = "signed distance to the true surface [mm] (outside > 0)" if signed else \
+            "distance to the true surface [mm] (unsigned: a mesh)"
+        bar = fig.colorbar(sc, cax=fig.add_axes([0.86, 0.18, 0.015, 0.64]), extend="both" if signed else "max")
+        bar.set_label(what)
+        title = "Contact error: %s, %d contacts, mean |d| %.2f mm, max %.2f mm" % (
+            run.name, len(pts), np.abs(d).mean() if len(d) else 0, np.abs(d).max() if len(d) else 0)
+    else:
+        title = "Contacts: %s (%s: no distances)" % (run.name, run.truth_note() or "no contacts")
+    if known:
+        fig.legend(handles=[TRUTH_PATCH], loc="lower center", fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.subplots_adjust(left=0.0, right=0.8, bottom=0.08, top=0.92, wspace=0.05)
+    run.save(fig, "cloud_error.png")
+
+
+def plot_cloud_pads(run):
+    fig = plt.figure(figsize=(10, 4.8))
+    pts = run.pts * 1000
+    pad = run.cloud.get("pad")
+    names = run.report.get("pads", [])
+    if pad is None:
+        pad = np.full(len(pts), -1.0)
+    ids = sorted(set(int(p) for p in pad))
+    colors = plt.get_cmap("tab10")
+    handles = []
+    for i, (elev, azim) in enumerate(VIEWS[:2]):
+        ax = axes_3d(fig, 1, 2, i + 1, elev, azim)
+        surf = draw_truth(ax, run)
+        for k in ids:
+            sel = pad == k
+            color = colors(k % 10) if k >= 0 else "black"
+            ax.scatter(*pts[sel].T, s=4, color=color, lw=0, depthshade=False, zorder=3)
+            if i == 0:
+                name = names[k] if 0 <= k < len(names) else ("no pad" if k < 0 else "pad %d" % k)
+                handles.append(Line2D([], [], ls="", marker="o", ms=5, color=color,
+                                      label="%s (%d)" % (name, sel.sum())))
+        cube_limits(ax, pts, surf)
+    if run.truth is not None and run.truth.known:
+        handles.append(TRUTH_PATCH)
+    fig.legend(handles=handles, loc="center right", fontsize=8, title="pad (contacts)")
+    missing = "" if "pad" in run.cloud else " (cloud.pcd has no pad field)"
+    fig.suptitle("Contacts by pad: %s%s" % (run.name, missing), fontsize=10)
+    fig.tight_layout(rect=(0, 0, 0.8, 1))
+    run.save(fig, "cloud_pads.png")
+
+
+def first_covered(samples, pts, steps, radius=COVER_RADIUS):
+    """For each surface sample, the first step at which a contact lies within radius (inf: never)."""
+    out = np.full(len(samples), np.inf)
+    if not len(pts):
+        return out
+    chunk = max(1, 2 * 10 ** 7 // len(pts))
+    p2 = (pts ** 2).sum(1)
+    for s in range(0, len(samples), chunk):
+        q = samples[s:s + chunk]
+        d2 = (q ** 2).sum(1)[:, None] - 2 * q @ pts.T + p2[None, :]
+        out[s:s + chunk] = np.where(d2 <= radius ** 2, steps[None, :], np.inf).min(axis=1)
+    return out
+
+
+def coverage_curve(run, count=50):
+    """(step, coverage) at about count steps up to the last: fraction of the surface within 5 mm."""
+    last = int(run.steps[-1]) if run.steps is not None and len(run.steps) else 0
+    at = np.unique(np.round(np.linspace(0, last, count + 1)).astype(int))
+    steps = run.cloud.get("step")
+    if steps is None:  # an older cloud without steps: the contact counts of progress.csv
+        steps = np.searchsorted(column(run.prog, "contacts"), np.arange(len(run.pts)) + 1).astype(float)
+        steps = run.steps[np.minimum(steps.astype(int), len(run.steps) - 1)]
+    first = first_covered(run.truth.sample(COVER_SAMPLES), run.pts, steps)
+    return at, np.array([(first <= s).mean() for s in at]), np.array([(steps <= s).sum() for s in at])
+
+
+def plot_coverage(run):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    known = run.truth is not None and run.truth.known
+    rows = []
+    if known:
+        at, cov, n = coverage_curve(run)
+        times = run.time_at(at)
+        rows = [(s, t, k, c) for s, t, k, c in zip(at, times, n, cov)]
+        ax.plot(at, 100 * cov, color="tab:blue", marker=".", ms=3,
+                label="within %g mm of a contact (%d surface samples)" % (1000 * COVER_RADIUS, COVER_SAMPLES))
+        ref = run.report.get("coverage_5mm")
+        if ref is not None:
+            ax.axhline(100 * ref, color="gray", ls="--", lw=0.8, label="report.json coverage_5mm (%.1f %%)" % (100 * ref))
+        ax.legend(loc="upper left", fontsize=8)
+        ax.set_title("Surface coverage: %s" % run.name)
+    else:
+        ax.set_title("Surface coverage: %s (%s)" % (run.name, run.truth_note()), fontsize=9)
+    ax.set_ylim(0, 100)
+    ax.set_xlabel("step")
+    ax.set_ylabel("true surface covered [%]")
+    time_axis(ax, run)
+    ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "cloud.png"), dpi=110)
-    plt.close(fig)
+    run.save(fig, "coverage.png")
+    with open(os.path.join(run.dir, "coverage.csv"), "w") as f:
+        f.write("step,time_s,contacts,coverage_5mm\n")
+        for s, t, k, c in rows:
+            f.write("%d,%.6g,%d,%.6f\n" % (s, t, k, c))
+    return rows
 
 
 def main(argv):
     if len(argv) != 2 or not os.path.isdir(argv[1]):
         sys.stderr.write("usage: tactex_plot.py OUTDIR  (a folder written by 'tactex explore')\n")
         return 2
-    outdir = argv[1]
-    report_path = os.path.join(outdir, "report.json")
-    report = json.load(open(report_path)) if os.path.exists(report_path) else {}
-    prog = read_csv(os.path.join(outdir, "progress.csv"))
-    events = read_csv(os.path.join(outdir, "events.csv"))
-    if not prog:
-        sys.stderr.write("tactex_plot: %s has no progress.csv\n" % outdir)
+    run = Run(argv[1])
+    if not run.prog:
+        sys.stderr.write("tactex_plot: %s has no progress.csv\n" % run.dir)
         return 1
-    plot_progress(outdir, prog, report)
-    plot_reconfiguration(outdir, prog, events, report)
-    plot_cloud(outdir, report)
-    print("figures written to %s: progress.png reconfiguration.png cloud.png" % outdir)
+    plot_progress(run)
+    plot_reconfiguration(run)
+    plot_cloud(run)
+    plot_cloud_error(run)
+    plot_cloud_pads(run)
+    rows = plot_coverage(run)
+    if rows:
+        print("coverage at step %d: %.4f (report.json: %s)" % (rows[-1][0], rows[-1][3],
+                                                               run.report.get("coverage_5mm")))
+    print("figures written to %s: %s" % (run.dir, " ".join(FIGURES)))
     return 0
 
 
