@@ -173,9 +173,12 @@ std::string ScenesJson() {
 }
 
 const std::vector<std::string>& OutputFileNames() {
-  static const std::vector<std::string> names{"cloud.pcd",   "cloud.ply",        "progress.csv",
-                                              "events.csv",  "attractive_remaining.csv", "report.json",
-                                              "progress.png", "reconfiguration.png",     "cloud.png"};
+  // the run's files, then scripts/tactex_plot.py's figures (its docstring lists them)
+  static const std::vector<std::string> names{"cloud.pcd",       "cloud.ply",           "progress.csv",
+                                              "events.csv",      "attractive_remaining.csv", "report.json",
+                                              "progress.png",    "reconfiguration.png", "cloud.png",
+                                              "cloud_error.png", "cloud_pads.png",      "coverage.png",
+                                              "coverage.csv"};
   return names;
 }
 
