@@ -74,6 +74,16 @@ add_test(NAME apps.explore_rejects_bad_backend_options
           --quiet --out ${CMAKE_BINARY_DIR}/bad_backend_options)
 set_tests_properties(apps.explore_rejects_bad_backend_options PROPERTIES
   PASS_REGULAR_EXPRESSION "time_scale' = -1.0* outside \\[0, 100\\]")
+# scripts/tactex_plot.py on a run: every figure a PNG, the coverage curve ending at report.json's
+# coverage_5mm, --force clearing the figures (sim: 800 steps, 0.36 measured; the stub unpaced: 0.946)
+set(_plot_test /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures_test.py ${_tactex} ${CMAKE_SOURCE_DIR})
+if(TARGET tactex_backend_sim)
+  add_test(NAME apps.plot_figures_of_a_sim_run COMMAND ${_plot_test} ${CMAKE_BINARY_DIR}/plot_sim sim 800)
+  set_tests_properties(apps.plot_figures_of_a_sim_run PROPERTIES TIMEOUT 180)
+endif()
+add_test(NAME apps.plot_figures_of_a_stub_run
+  COMMAND ${_plot_test} ${CMAKE_BINARY_DIR}/plot_stub stub 2500 --backend-options "{time_scale: 0}")
+set_tests_properties(apps.plot_figures_of_a_stub_run PROPERTIES TIMEOUT 180)
 add_test(NAME apps.experiments_smoke
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments_smoke_test.py ${CMAKE_SOURCE_DIR} ${_tactex})
 set_tests_properties(apps.experiments_smoke PROPERTIES TIMEOUT 600)

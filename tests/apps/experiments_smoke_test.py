@@ -30,7 +30,7 @@ for strategy in ("tactex", "paper", "naive"):
     assert open(os.path.join(d, "attractive_remaining.csv")).readline().strip() == "x,y,z"
     for f in ("cloud.pcd", "cloud.ply"):
         assert os.path.getsize(os.path.join(d, f)) > 100, f
-    for f in ("progress.png", "reconfiguration.png", "cloud.png"):
+    for f in ("progress.png", "reconfiguration.png", "cloud.png", "cloud_error.png", "cloud_pads.png", "coverage.png"):
         with open(os.path.join(d, f), "rb") as png:
             head = png.read(8)
         assert head == b"\x89PNG\r\n\x1a\n", f
