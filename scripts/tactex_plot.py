@@ -236,6 +236,11 @@ def axes_3d(fig, rows, cols, i, elev, azim):
     return ax
 
 
+def point_size(n, largest):
+    """Marker area [pt^2]: large for a few hundred contacts, smaller for thousands."""
+    return float(np.clip(largest * np.sqrt(1000.0 / max(n, 1)), 1.5, largest))
+
+
 def draw_truth(ax, run):
     """The true surface, faint; its triangles [mm] (None if not known)."""
     if run.truth is None or not run.truth.known:
@@ -279,14 +284,15 @@ def plot_cloud_error(run):
     known = run.truth is not None and run.truth.known
     d = run.truth.distance(run.pts) * 1000 if known and len(pts) else np.zeros(len(pts))
     signed = known and run.truth.signed
-    v = max(float(np.percentile(np.abs(d), 98)) if len(d) else 0.0, 0.5)
+    v = max(float(np.percentile(np.abs(d), 95)) if len(d) else 0.0, 0.5)
     cmap, lim = ("RdBu_r", (-v, v)) if signed else ("viridis", (0, v))
     for i, (elev, azim) in enumerate(VIEWS[:2]):
         ax = axes_3d(fig, 1, 2, i + 1, elev, azim)
         surf = draw_truth(ax, run)
         # a thin dark rim keeps the near-zero (pale) colours visible on the grey surface
-        sc = None if not len(pts) else ax.scatter(*pts.T, s=6, c=d if known else "tab:blue", cmap=cmap, vmin=lim[0], vmax=lim[1],
-                        edgecolors=(0, 0, 0, 0.5), linewidths=0.2, depthshade=False, zorder=3)
+        colour = dict(c=d, cmap=cmap, vmin=lim[0], vmax=lim[1]) if known else dict(c="tab:blue")
+        sc = None if not len(pts) else ax.scatter(*pts.T, s=point_size(len(pts), 6), edgecolors=(0, 0, 0, 0.3),
+                                                  linewidths=0.15, depthshade=False, zorder=3, **colour)
         cube_limits(ax, pts, surf)
     if known and sc is not None:
         what = "signed distance to the true surface [mm] (outside > 0)" if signed else \
@@ -320,7 +326,7 @@ def plot_cloud_pads(run):
         for k in ids:
             sel = pad == k
             color = colors(k % 10) if k >= 0 else "black"
-            ax.scatter(*pts[sel].T, s=4, color=color, lw=0, depthshade=False, zorder=3)
+            ax.scatter(*pts[sel].T, s=point_size(len(pts), 4), color=color, lw=0, depthshade=False, zorder=3)
             if i == 0:
                 name = names[k] if 0 <= k < len(names) else ("no pad" if k < 0 else "pad %d" % k)
                 handles.append(Line2D([], [], ls="", marker="o", ms=5, color=color,
