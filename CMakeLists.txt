@@ -67,7 +67,8 @@ install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/models)
 install(PROGRAMS
   scripts/make_security.sh scripts/generate_hand_urdf.py scripts/hand_urdf_math.py
   scripts/make_telephone_receiver.py
-  scripts/tactex_cylinder_regions.py scripts/tactex_experiments.py scripts/tactex_plot.py scripts/tactex_sweep.py
+  scripts/tactex_cylinder_regions.py scripts/tactex_experiments.py scripts/tactex_plot.py scripts/tactex_truth.py
+  scripts/tactex_sweep.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/scripts)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
