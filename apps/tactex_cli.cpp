@@ -131,6 +131,7 @@ struct LocalService {
   std::string config_file;      ///< service YAML, empty = defaults
   std::string backend_options;  ///< YAML, replaces the config's backend options when given
   bool verbose = false;
+  std::string log_level = "warn";  ///< the local service's lines at or above it on stderr (--verbose: info)
 };
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
@@ -175,9 +176,12 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
       cfg.mesh_dirs.push_back(std::filesystem::path(goal.object->mesh_path).parent_path().string());
     if (!c.qos.empty()) cfg.qos_profile_file = c.qos;
     conn.service = cfg.service_name;
+    const std::string level = ls.verbose && ls.log_level == "warn" ? "info" : ls.log_level;
+    const int least = level == "debug" ? 0 : level == "info" ? 1 : level == "warn" ? 2 : level == "error" ? 3 : 4;
     service = std::make_unique<dds::ExplorationService>(
-        cfg, ls.verbose ? dds::ExplorationService::LogFn([](const std::string& s) { std::cerr << s << "\n"; })
-                     : dds::ExplorationService::LogFn());
+        cfg, dds::ExplorationService::LeveledLogFn([least](dds::LogLevel l, const std::string& s) {
+          if (static_cast<int>(l) >= least) std::cerr << dds::LogLevelName(l) << " " << s << "\n";
+        }));
     service->Start();
     if (steps <= 0) goal.max_steps = cfg.default_steps;
     service_params.control_period = cfg.control_period_s;
@@ -449,6 +453,8 @@ int Cancel(const Common& c, const std::string& goal_id, const std::string& token
 int main(int argc, char** argv) {
   CLI::App app{"tactex: tactile exploration client"};
   app.set_version_flag("--version", tactex::VersionLine("tactex"));
+  app.footer("exit status: 0 done (explore: SUCCEEDED); 1 fetch or status found nothing; 2 a usage error, a bad value, "
+             "REJECTED, or no service; 3 ABORTED or the service lost; 4 CANCELED; 130 interrupted");
   app.require_subcommand(1);
   Common c;
   auto add_common = [&](CLI::App* s) {
@@ -520,7 +526,10 @@ int main(int argc, char** argv) {
                   "lost; 4 CANCELED; 130 interrupted (Ctrl-C)");
   bool quiet = false;
   std::string strategy = "field";
-  explore->add_flag("--verbose", ls.verbose, "log the --local service");
+  explore->add_flag("--verbose", ls.verbose, "log the --local service (--log-level info)");
+  explore->add_option("--log-level", ls.log_level,
+                      "the --local service's lines shown on stderr: debug, info, warn (default), error, off")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error", "off"}));
   explore->add_flag("--quiet", quiet, "no live progress bar");
   explore->add_option("--strategy", strategy, "field (the paper's potential field, default) or naive (baseline)")
       ->check(CLI::IsMember({"field", "naive"}));
