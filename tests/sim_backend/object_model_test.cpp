@@ -77,7 +77,7 @@ TEST(ObjectModel, RefusesBadMeshesNamingTheField) {
   s.mesh_path = "/nonexistent/receiver.obj";
   EXPECT_NE(ErrorOf(s).find("object.mesh_path"), std::string::npos);
   s.mesh_path = test::SourcePath("models/tactex_hand.urdf");
-  EXPECT_NE(ErrorOf(s).find(".obj or .ply"), std::string::npos);
+  EXPECT_NE(ErrorOf(s).find("must be one of stl, obj, ply"), std::string::npos);
   const std::string empty = ::testing::TempDir() + "/tactex_empty_mesh.obj";
   std::ofstream(empty) << "# no faces\nv 0 0 0\n";
   s.mesh_path = empty;
