@@ -15,6 +15,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from test_domain import test_domain  # noqa: E402
+
 failures = []
 
 
@@ -148,7 +151,7 @@ def main():
     # tactex-server --log-level warn: only what to act on, each line with its level
     server = os.path.join(build, "apps", "tactex-server")
     env = dict(os.environ, TACTEX_DDS_LOCALHOST="1")
-    p = subprocess.Popen([server, "--backend", "stub", "--domain", str(1 + os.getpid() % 200), "--name",
+    p = subprocess.Popen([server, "--backend", "stub", "--domain", str(test_domain()), "--name",
                           f"edge-{os.getpid()}", "--state-dir", "none", "--log-level", "warn"],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     time.sleep(3)

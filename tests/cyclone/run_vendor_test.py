@@ -23,6 +23,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from test_domain import test_domain  # noqa: E402
+
 SERVER_START_S = 30
 CLIENT_S = 90  # ctest TIMEOUT is 120 s for the whole test
 
@@ -47,7 +50,7 @@ def main():
         return fail(f"no server binary {a.server}")
 
     pid = os.getpid()
-    domain = 1 + pid % 200  # like tests/dds (dds_test_util.hpp TestDomain)
+    domain = test_domain()  # a domain of this test's own (tests/test_domain.py)
     # no '-': Cyclone DDS 0.10 refuses topic names with a hyphen (BAD_PARAMETER),
     # and the service's name is part of its topic names
     name = f"cyc_{a.mode}_{pid}"

@@ -1,6 +1,8 @@
 #pragma once
 // Shared fixture pieces: each test process gets its own domain (from its pid)
 // and unique service names, so ctest -j never cross-talks.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -40,7 +42,24 @@ inline bool Eventually(Pred pred, std::chrono::milliseconds timeout = kWait) {
   return pred();
 }
 
-inline int TestDomain() { return 1 + static_cast<int>(getpid() % 200); }
+// a domain no other running test process holds: 1..200 from the pid on, the
+// first whose lock file this process can lock (held until it exits; the
+// Python tests take the same locks), so two tests never share a domain
+inline int TestDomain() {
+  static const int domain = [] {
+    const int start = static_cast<int>(getpid() % 200);
+    for (int k = 0; k < 200; ++k) {
+      const int d = 1 + (start + k) % 200;
+      const std::string path = "/tmp/tactex-test-domain-" + std::to_string(d) + ".lock";
+      const int fd = open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (flock(fd, LOCK_EX | LOCK_NB) == 0) return d;
+      close(fd);
+    }
+    return 1 + start;
+  }();
+  return domain;
+}
 
 inline std::string UniqueName(const std::string& stem) {
   static std::atomic<int> n{0};
