@@ -1,5 +1,5 @@
 #pragma once
-// Shared fixture pieces: each test process gets its own domain (from its pid)
+// Shared fixture pieces: each test process gets its own domain (TestDomain)
 // and unique service names, so ctest -j never cross-talks.
 #include <fcntl.h>
 #include <sys/file.h>
