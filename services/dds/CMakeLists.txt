@@ -23,6 +23,7 @@ add_library(tactex_dds SHARED
   src/exploration_service_publish.cpp
   src/exploration_service_commands.cpp
   src/ros2_face.cpp
+  src/ros2_face_topics.cpp
   src/exploration_client.cpp
   src/warm_heap_reserve.cpp
 )

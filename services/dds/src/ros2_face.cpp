@@ -1,4 +1,4 @@
-#include "ros2_face.hpp"
+#include "ros2_face_impl.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -15,13 +15,6 @@
 
 namespace tactex::dds::detail {
 
-namespace fdds = eprosima::fastdds::dds;
-namespace rtps = eprosima::fastrtps::rtps;
-namespace am = action_msgs::msg::dds_;
-namespace as = action_msgs::srv::dds_;
-namespace sm = sensor_msgs::msg::dds_;
-namespace ta = tactex_msgs::action::dds_;
-namespace tm = tactex_msgs::msg::dds_;
 
 namespace {
 
@@ -30,14 +23,34 @@ constexpr std::int8_t kStatusUnknown = 0, kStatusAccepted = 1, kStatusExecuting 
                       kStatusSucceeded = 4, kStatusCanceled = 5, kStatusAborted = 6;
 // action_msgs/CancelGoal response codes
 constexpr std::int8_t kCancelNone = 0, kCancelRejected = 1, kCancelUnknownGoal = 2, kCancelTerminated = 3;
-// sensor_msgs/PointField datatypes
-constexpr std::uint8_t kInt32 = 5, kFloat32 = 7;
-// at most one contacts snapshot of the followed goal per interval
-constexpr auto kCloudInterval = std::chrono::milliseconds(100);
-// at most one feedback message per goal per interval
-constexpr auto kFeedbackInterval = std::chrono::milliseconds(20);
 // a reply waits this long for its client's reply reader to match
 constexpr auto kReplyMatchWait = std::chrono::seconds(5);
+
+builtin_interfaces::msg::dds_::Time_ WallTime() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count();
+  builtin_interfaces::msg::dds_::Time_ t;
+  t.sec(static_cast<std::int32_t>(ns / 1000000000));
+  t.nanosec(static_cast<std::uint32_t>(ns % 1000000000));
+  return t;
+}
+
+bool IsZero(const GoalId& id) {
+  for (auto b : id) if (b) return false;
+  return true;
+}
+
+std::string Hex(const std::uint8_t* b, std::size_t n) {
+  static const char* d = "0123456789abcdef";
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) {
+    s += d[b[i] >> 4];
+    s += d[b[i] & 15];
+  }
+  return s;
+}
+
+}  // namespace
 
 std::int8_t RosStatus(GoalState s) {
   switch (s) {
@@ -61,82 +74,6 @@ builtin_interfaces::msg::dds_::Time_ RosTime(double t_s) {
   return t;
 }
 
-builtin_interfaces::msg::dds_::Time_ WallTime() {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::system_clock::now().time_since_epoch()).count();
-  builtin_interfaces::msg::dds_::Time_ t;
-  t.sec(static_cast<std::int32_t>(ns / 1000000000));
-  t.nanosec(static_cast<std::uint32_t>(ns % 1000000000));
-  return t;
-}
-
-bool IsZero(const GoalId& id) {
-  for (auto b : id) if (b) return false;
-  return true;
-}
-
-sm::PointField_ Field(const char* name, std::uint32_t offset, std::uint8_t type) {
-  sm::PointField_ f;
-  f.name(name);
-  f.offset(offset);
-  f.datatype(type);
-  f.count(1);
-  return f;
-}
-
-void PutF32(std::uint8_t* p, double v) {
-  const float f = static_cast<float>(v);
-  std::memcpy(p, &f, 4);
-}
-void PutI32(std::uint8_t* p, int v) {
-  const std::int32_t i = v;
-  std::memcpy(p, &i, 4);
-}
-
-std::string Hex(const std::uint8_t* b, std::size_t n) {
-  static const char* d = "0123456789abcdef";
-  std::string s;
-  for (std::size_t i = 0; i < n; ++i) {
-    s += d[b[i] >> 4];
-    s += d[b[i] & 15];
-  }
-  return s;
-}
-
-// the writers' matched readers, for "is the client's reply reader there yet"
-class MatchListener final : public fdds::DataWriterListener {
- public:
-  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
-    const rtps::GUID_t g = rtps::iHandle2GUID(s.last_subscription_handle);
-    std::lock_guard<std::mutex> lock(mu_);
-    if (s.current_count_change > 0) readers_.insert(g);
-    else if (s.current_count_change < 0) readers_.erase(g);
-  }
-  /// the reader `g` exactly, or (g a writer's GUID) any reader of its participant
-  bool Has(const rtps::GUID_t& g, bool exact) const {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (exact) return readers_.count(g) > 0;
-    for (const auto& r : readers_)
-      if (r.guidPrefix == g.guidPrefix) return true;
-    return false;
-  }
-
- private:
-  mutable std::mutex mu_;
-  std::set<rtps::GUID_t> readers_;
-};
-
-std::map<fdds::DataWriter*, std::unique_ptr<MatchListener>>& Matchers() {
-  static std::map<fdds::DataWriter*, std::unique_ptr<MatchListener>> m;
-  return m;
-}
-std::mutex& MatchersMutex() {
-  static std::mutex m;
-  return m;
-}
-
-}  // namespace
-
 bool IsRos2NameToken(const std::string& s) {
   static const std::regex kToken("[A-Za-z_][A-Za-z0-9_]*");
   return std::regex_match(s, kToken);
@@ -159,26 +96,6 @@ Ros2Names::Ros2Names(const std::string& s) {
   status = "rt/" + act + "status";
 }
 
-struct Ros2Face::Goal {
-  GoalId id{};
-  bool ros = false;  ///< sent through the face (an action goal)
-  Secret token{};    ///< its cancel token (ros)
-  std::string client_id;
-  builtin_interfaces::msg::dds_::Time_ accepted_at;
-  std::optional<PendingReply> send_goal;  ///< not answered yet
-  std::vector<PendingReply> get_results;  ///< waiting for the end
-  GoalStatusInfo status;
-  bool seen_status = false, ended = false, listed = false;
-  Clock::time_point ended_at{};
-  std::optional<ta::Explore_Result_> result;
-  // live
-  std::vector<exploration::ContactPoint> cloud;
-  double time_s = 0.0;
-  int small = 0, large = 0;
-  Clock::time_point last_cloud{}, last_feedback{};
-  bool cloud_dirty = false;
-};
-
 Ros2Face::Ros2Face(Participant& part, const ServiceConfig& config, std::string instance,
                    const hal::HandDescription& hand, std::function<void()> on_request,
                    std::function<void(const std::string&)> log)
@@ -189,25 +106,17 @@ Ros2Face::Ros2Face(Participant& part, const ServiceConfig& config, std::string i
       log_(std::move(log)),
       secret_(RandomSecret()) {
   for (int j : hand.dof_joints()) joint_names_.push_back(hand.joints()[j].name);
-  auto reply_writer = [this](fdds::DataWriter* w) {
-    auto l = std::make_unique<MatchListener>();
-    w->set_listener(l.get(), fdds::StatusMask::publication_matched());
-    std::lock_guard<std::mutex> lock(MatchersMutex());
-    Matchers()[w] = std::move(l);
-    return w;
-  };
   contacts_ = part_.Writer<sm::PointCloud2_PubSubType>(names_.contacts, "ros2_topic_writer");
   attractive_ = part_.Writer<sm::PointCloud2_PubSubType>(names_.attractive, "ros2_topic_writer");
   joints_ = part_.Writer<sm::JointState_PubSubType>(names_.joint_states, "ros2_topic_writer");
   events_ = part_.Writer<tm::ReconfigurationEvent_PubSubType>(names_.reconfigurations, "ros2_topic_writer");
   feedback_ = part_.Writer<ta::Explore_FeedbackMessage_PubSubType>(names_.feedback, "ros2_topic_writer");
   status_ = part_.Writer<am::GoalStatusArray_PubSubType>(names_.status, "ros2_status_writer");
-  send_goal_reply_ =
-      reply_writer(part_.Writer<ta::Explore_SendGoal_Response_PubSubType>(names_.send_goal_reply, "ros2_topic_writer"));
-  get_result_reply_ = reply_writer(
+  send_goal_reply_.Attach(
+      part_.Writer<ta::Explore_SendGoal_Response_PubSubType>(names_.send_goal_reply, "ros2_topic_writer"));
+  get_result_reply_.Attach(
       part_.Writer<ta::Explore_GetResult_Response_PubSubType>(names_.get_result_reply, "ros2_topic_writer"));
-  cancel_reply_ =
-      reply_writer(part_.Writer<as::CancelGoal_Response_PubSubType>(names_.cancel_reply, "ros2_topic_writer"));
+  cancel_reply_.Attach(part_.Writer<as::CancelGoal_Response_PubSubType>(names_.cancel_reply, "ros2_topic_writer"));
   listener_ = std::make_unique<NotifyListener>([cb = std::move(on_request)](fdds::DataReader*) { cb(); });
   send_goal_ = part_.Reader<ta::Explore_SendGoal_Request_PubSubType>(names_.send_goal_request, "ros2_request_reader",
                                                                      listener_.get());
@@ -219,26 +128,37 @@ Ros2Face::Ros2Face(Participant& part, const ServiceConfig& config, std::string i
   PublishStatusArray();  // an empty list for late joiners
 }
 
-Ros2Face::~Ros2Face() {
-  for (fdds::DataWriter* w : {send_goal_reply_, get_result_reply_, cancel_reply_}) {
-    if (!w) continue;
-    w->set_listener(nullptr);
-    std::lock_guard<std::mutex> lock(MatchersMutex());
-    Matchers().erase(w);
-  }
+Ros2Face::~Ros2Face() = default;
+
+ReplyWriter::~ReplyWriter() {
+  if (writer) writer->set_listener(nullptr);
+}
+
+void ReplyWriter::Attach(fdds::DataWriter* w) {
+  writer = w;
+  w->set_listener(this, fdds::StatusMask::publication_matched());
+}
+
+void ReplyWriter::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) {
+  const rtps::GUID_t g = rtps::iHandle2GUID(s.last_subscription_handle);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (s.current_count_change > 0) readers_.insert(g);
+  else if (s.current_count_change < 0) readers_.erase(g);
+}
+
+bool ReplyWriter::Matched(const rtps::GUID_t& g) const {
+  // a reader's entity kind: 0x04 (no key) or 0x07 (keyed), in the low nibble
+  const bool reader = (g.entityId.value[3] & 0x0f) == 0x04 || (g.entityId.value[3] & 0x0f) == 0x07;
+  std::lock_guard<std::mutex> lock(mu_);
+  if (reader) return readers_.count(g) > 0;
+  for (const auto& r : readers_)
+    if (r.guidPrefix == g.guidPrefix) return true;
+  return false;
 }
 
 Ros2Face::Goal* Ros2Face::Find(const GoalId& id) {
   auto it = goals_.find(id);
   return it == goals_.end() ? nullptr : it->second.get();
-}
-
-bool Ros2Face::ClientMatched(fdds::DataWriter* w, const rtps::GUID_t& g) const {
-  std::lock_guard<std::mutex> lock(MatchersMutex());
-  auto it = Matchers().find(w);
-  // a reply reader's GUID has a reader entity kind; a request writer's does not
-  const bool reader = (g.entityId.value[3] & 0x0f) == 0x04 || (g.entityId.value[3] & 0x0f) == 0x07;
-  return it != Matchers().end() && it->second->Has(g, reader);
 }
 
 namespace {
@@ -261,12 +181,13 @@ bool WriteReply(fdds::DataWriter* w, T* m, const rtps::SampleIdentity& to) {
 }  // namespace
 
 template <class T>
-void Ros2Face::Reply(fdds::DataWriter* w, const rtps::SampleIdentity& to, T sample) {
-  if (ClientMatched(w, to.writer_guid())) {
-    WriteReply(w, &sample, to);
+void Ros2Face::Reply(ReplyWriter& w, const rtps::SampleIdentity& to, T sample) {
+  if (w.Matched(to.writer_guid())) {
+    WriteReply(w.writer, &sample, to);
     return;
   }
-  unsent_.push_back(Unsent{w, to, Clock::now(), [w, to, s = std::move(sample)]() mutable { WriteReply(w, &s, to); }});
+  unsent_.push_back(Unsent{&w, to, Clock::now(),
+                           [d = w.writer, to, s = std::move(sample)]() mutable { WriteReply(d, &s, to); }});
 }
 
 void Ros2Face::Take(std::vector<GoalIn>* goals, std::vector<CommandIn>* commands) {
@@ -276,7 +197,7 @@ void Ros2Face::Take(std::vector<GoalIn>* goals, std::vector<CommandIn>* commands
   std::lock_guard<std::mutex> lock(mu_);
   const auto now = Clock::now();
   for (auto it = unsent_.begin(); it != unsent_.end();) {
-    if (ClientMatched(it->writer, it->to.writer_guid())) {
+    if (it->writer->Matched(it->to.writer_guid())) {
       it->write();
       it = unsent_.erase(it);
     } else if (now - it->since > kReplyMatchWait) {
@@ -292,7 +213,7 @@ void Ros2Face::Take(std::vector<GoalIn>* goals, std::vector<CommandIn>* commands
     Goal& g = *it->second;
     if (g.ros && g.send_goal && !g.seen_status && now - g.send_goal->since > 2 * kReplyMatchWait) {
       if (log_) log_("ROS 2 goal " + ToString(g.id) + " got no status from the service: refused");
-      ReplySendGoal(*g.send_goal, false, nullptr);
+      ReplySendGoal(*g.send_goal, false);
       it = goals_.erase(it);
     } else {
       ++it;
@@ -381,7 +302,7 @@ void Ros2Face::TakeSendGoals(std::vector<GoalIn>* goals) {
     if (!why.empty() || Find(id)) {
       if (why.empty()) why = "goal_id: a goal with this UUID exists";
       if (log_) log_("ROS 2 goal " + ToString(id) + " from " + client + " refused: " + why);
-      ReplySendGoal(to, false, nullptr);
+      ReplySendGoal(to, false);
       continue;
     }
     auto g = std::make_unique<Goal>();
@@ -400,7 +321,7 @@ void Ros2Face::TakeSendGoals(std::vector<GoalIn>* goals) {
   }
 }
 
-void Ros2Face::ReplySendGoal(const PendingReply& to, bool accepted, const GoalStatusInfo*) {
+void Ros2Face::ReplySendGoal(const PendingReply& to, bool accepted) {
   ta::Explore_SendGoal_Response_ r;
   r.accepted(accepted);
   r.stamp(WallTime());
@@ -497,7 +418,7 @@ void Ros2Face::OnStatus(const GoalStatusInfo& st) {
     const bool accepted = st.state != GoalState::kRejected;
     if (!accepted && log_) log_("ROS 2 goal " + ToString(st.id) + " rejected: " + st.message);
     g->accepted_at = WallTime();
-    ReplySendGoal(*g->send_goal, accepted, &st);
+    ReplySendGoal(*g->send_goal, accepted);
     g->send_goal.reset();
   }
   if (st.state == GoalState::kExecuting && std::find(running_.begin(), running_.end(), st.id) == running_.end())
@@ -538,145 +459,6 @@ void Ros2Face::PublishStatusArray() {
     a.status_list().push_back(s);
   }
   status_->write(&a);
-}
-
-void Ros2Face::OnContacts(const GoalId& id, const std::vector<exploration::ContactPoint>& points) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Goal* g = Find(id);
-  if (!g || g->ended) return;
-  g->cloud.insert(g->cloud.end(), points.begin(), points.end());
-  g->cloud_dirty = true;
-  if (followed_ && *followed_ == id && Clock::now() - g->last_cloud >= kCloudInterval) PublishCloud(*g, false);
-}
-
-void Ros2Face::PublishCloud(Goal& g, bool final) {
-  if (!g.cloud_dirty && !final) return;
-  g.cloud_dirty = false;
-  g.last_cloud = Clock::now();
-  sm::PointCloud2_ c;
-  c.header().stamp(RosTime(g.time_s));
-  c.header().frame_id("world");
-  c.height(1);
-  c.width(static_cast<std::uint32_t>(g.cloud.size()));
-  c.fields({Field("x", 0, kFloat32), Field("y", 4, kFloat32), Field("z", 8, kFloat32),
-            Field("normal_x", 12, kFloat32), Field("normal_y", 16, kFloat32), Field("normal_z", 20, kFloat32),
-            Field("pad", 24, kInt32), Field("step", 28, kInt32)});
-  c.is_bigendian(false);
-  c.point_step(32);
-  c.row_step(32 * c.width());
-  c.is_dense(true);
-  c.data().resize(static_cast<std::size_t>(c.row_step()));
-  std::uint8_t* p = c.data().data();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& q : g.cloud) {
-    for (int k = 0; k < 3; ++k) PutF32(p + 4 * k, q.p_W[k]);
-    for (int k = 0; k < 3; ++k) PutF32(p + 12 + 4 * k, q.has_normal ? q.n_W[k] : nan);
-    PutI32(p + 24, q.pad);
-    PutI32(p + 28, q.step);
-    p += 32;
-  }
-  contacts_->write(&c);
-}
-
-void Ros2Face::OnEvent(const GoalId& id, const exploration::ReconfigurationEvent& e) {
-  tm::ReconfigurationEvent_ m;
-  m.header().stamp(RosTime(e.time_s));
-  m.header().frame_id("world");
-  m.goal_id().uuid(id);
-  m.kind(static_cast<std::uint8_t>(e.kind));
-  m.step(e.step);
-  m.nu_tcp(e.nu_tcp);
-  m.nu_rcp(e.nu_rcp);
-  events_->write(&m);
-  std::lock_guard<std::mutex> lock(mu_);
-  if (Goal* g = Find(id)) {
-    if (e.kind == exploration::ReconfigurationEvent::Kind::kSmallStart) ++g->small;
-    if (e.kind == exploration::ReconfigurationEvent::Kind::kLargeStart) ++g->large;
-  }
-}
-
-void Ros2Face::OnResult(const GoalId& id, const GoalResult& r) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Goal* g = Find(id);
-  if (!g) return;
-  if (followed_ && *followed_ == id) {
-    // the final cloud is the result's (the live one may have missed a tail)
-    g->cloud = r.cloud;
-    g->time_s = r.sim_time_s;
-    g->cloud_dirty = true;
-    sm::PointCloud2_ a;
-    a.header().stamp(RosTime(r.sim_time_s));
-    a.header().frame_id("world");
-    a.height(1);
-    a.width(static_cast<std::uint32_t>(r.attractive_points.size()));
-    a.fields({Field("x", 0, kFloat32), Field("y", 4, kFloat32), Field("z", 8, kFloat32)});
-    a.point_step(12);
-    a.row_step(12 * a.width());
-    a.is_dense(true);
-    a.data().resize(a.row_step());
-    for (std::size_t i = 0; i < r.attractive_points.size(); ++i)
-      for (int k = 0; k < 3; ++k) PutF32(a.data().data() + 12 * i + 4 * k, r.attractive_points[i][k]);
-    attractive_->write(&a);
-  }
-  if (!g->ros) return;
-  ta::Explore_Result_ m;
-  m.final_state(RosStatus(r.state));
-  m.reason_code(static_cast<std::uint8_t>(r.code));
-  m.message(r.message);
-  m.steps(r.steps);
-  m.sim_time_s(r.sim_time_s);
-  m.contacts(r.contacts);
-  m.attractive_initial(r.attractive_initial);
-  m.attractive_remaining(r.attractive_remaining);
-  m.reconfigurations_small(r.reconfigurations_small);
-  m.reconfigurations_large(r.reconfigurations_large);
-  m.has_quality(r.has_quality);
-  m.coverage_5mm(r.coverage_5mm);
-  m.mean_error_mm(r.mean_error_mm);
-  m.max_error_mm(r.max_error_mm);
-  g->result = m;
-}
-
-void Ros2Face::OnProgress(const GoalId& id, const exploration::ProgressSample& p) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Goal* g = Find(id);
-  if (!g) return;
-  g->time_s = p.time_s;
-  if (!g->ros) return;
-  const auto now = Clock::now();
-  if (now - g->last_feedback < kFeedbackInterval && p.state != exploration::ControlState::kFinished) return;
-  g->last_feedback = now;
-  ta::Explore_FeedbackMessage_ f;
-  f.goal_id().uuid(id);
-  f.feedback().step(p.step);
-  f.feedback().sim_time_s(p.time_s);
-  f.feedback().contacts(p.contacts);
-  f.feedback().attractive_initial(p.attractive_initial);
-  f.feedback().attractive_remaining(p.attractive_remaining);
-  f.feedback().state(exploration::ControlStateName(p.state));
-  f.feedback().reconfigurations_small(g->small);
-  f.feedback().reconfigurations_large(g->large);
-  feedback_->write(&f);
-}
-
-void Ros2Face::OnJoints(const GoalId& id, const hal::JointState& js) {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!followed_ || *followed_ != id) return;
-    const auto now = Clock::now();
-    if (config_.ros2_joint_states_min_interval_ms > 0.0 &&
-        now - last_joints_ < std::chrono::duration<double, std::milli>(config_.ros2_joint_states_min_interval_ms))
-      return;
-    last_joints_ = now;
-  }
-  if (js.position.size() != static_cast<long>(joint_names_.size())) return;
-  sm::JointState_ m;
-  m.header().stamp(RosTime(js.stamp_s));
-  m.name(joint_names_);
-  m.position(std::vector<double>(js.position.data(), js.position.data() + js.position.size()));
-  if (js.velocity.size() == js.position.size())
-    m.velocity(std::vector<double>(js.velocity.data(), js.velocity.data() + js.velocity.size()));
-  joints_->write(&m);
 }
 
 }  // namespace tactex::dds::detail

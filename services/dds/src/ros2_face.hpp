@@ -20,6 +20,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,27 @@ struct Ros2Names {
   std::string contacts, attractive, joint_states, reconfigurations;
   std::string send_goal_request, send_goal_reply, get_result_request, get_result_reply, cancel_request,
       cancel_reply, feedback, status;
+};
+
+/// One service's reply writer and the readers it has matched: a reply waits
+/// until its client's reply reader is among them, as rmw_fastrtps's servers do.
+class ReplyWriter final : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  ReplyWriter() = default;
+  ReplyWriter(const ReplyWriter&) = delete;
+  ReplyWriter& operator=(const ReplyWriter&) = delete;
+  ~ReplyWriter() override;
+  void Attach(eprosima::fastdds::dds::DataWriter* w);
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override;
+  /// `g` a reply reader's GUID: that reader matched; a request writer's GUID
+  /// (a request that named no reply reader): any reader of its participant
+  bool Matched(const eprosima::fastrtps::rtps::GUID_t& g) const;
+  eprosima::fastdds::dds::DataWriter* writer = nullptr;
+
+ private:
+  mutable std::mutex mu_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
 };
 
 class Ros2Face final : public GoalTap {
@@ -95,9 +117,8 @@ class Ros2Face final : public GoalTap {
   void TakeSendGoals(std::vector<GoalIn>* goals);
   void TakeGetResults();
   void TakeCancels(std::vector<CommandIn>* commands);
-  void ReplySendGoal(const PendingReply& to, bool accepted, const GoalStatusInfo* why);
+  void ReplySendGoal(const PendingReply& to, bool accepted);
   void ReplyResult(const PendingReply& to, const Goal* g);
-  bool ClientMatched(eprosima::fastdds::dds::DataWriter* w, const eprosima::fastrtps::rtps::GUID_t& g) const;
   void PublishStatusArray();  // under mu_
   void PublishCloud(Goal& g, bool final);  // under mu_
   Goal* Find(const GoalId& id);
@@ -111,8 +132,8 @@ class Ros2Face final : public GoalTap {
   std::function<void(const std::string&)> log_;
   std::unique_ptr<NotifyListener> listener_;
   eprosima::fastdds::dds::DataWriter *contacts_ = nullptr, *attractive_ = nullptr, *joints_ = nullptr,
-                                     *events_ = nullptr, *send_goal_reply_ = nullptr, *get_result_reply_ = nullptr,
-                                     *cancel_reply_ = nullptr, *feedback_ = nullptr, *status_ = nullptr;
+                                     *events_ = nullptr, *feedback_ = nullptr, *status_ = nullptr;
+  ReplyWriter send_goal_reply_, get_result_reply_, cancel_reply_;
   eprosima::fastdds::dds::DataReader *send_goal_ = nullptr, *get_result_ = nullptr, *cancel_ = nullptr;
 
   std::mutex mu_;  // everything below
@@ -125,7 +146,7 @@ class Ros2Face final : public GoalTap {
   // writer (rmw_fastrtps servers wait for it too): sent on match, dropped
   // after kReplyMatchWait
   struct Unsent {
-    eprosima::fastdds::dds::DataWriter* writer;
+    const ReplyWriter* writer;
     eprosima::fastrtps::rtps::SampleIdentity to;
     Clock::time_point since;
     std::function<void()> write;
@@ -133,7 +154,7 @@ class Ros2Face final : public GoalTap {
   std::vector<Unsent> unsent_;
   /// writes `sample` as the reply to `to` now, or when its client matched
   template <class T>
-  void Reply(eprosima::fastdds::dds::DataWriter* w, const eprosima::fastrtps::rtps::SampleIdentity& to, T sample);
+  void Reply(ReplyWriter& w, const eprosima::fastrtps::rtps::SampleIdentity& to, T sample);
 };
 
 }  // namespace tactex::dds::detail
