@@ -166,7 +166,9 @@ def check_ros2(doc, src, failures):
     for kind, typ, field, profile in re.findall(
             r'(Writer|Reader)<(\w+::\w+)_PubSubType>\(\s*names_\.(\w+),\s*"(\w+)"', cpp):
         code[names.get(field, field)] = (typ, kind, profile)
-    aliases = dict(re.findall(r"namespace (\w+) = ([\w:]+);", cpp))
+    # the namespace aliases of the face's files (its private header has them)
+    impl = (src / "services/dds/src/ros2_face_impl.hpp").read_text()
+    aliases = dict(re.findall(r"namespace (\w+) = ([\w:]+);", cpp + impl))
     rows = table(doc, "ros2")
     if len(code) < 12:
         failures.append(f"found only {len(code)} ROS 2 endpoints in ros2_face.cpp: the pattern of this test is stale")
