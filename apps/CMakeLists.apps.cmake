@@ -11,7 +11,8 @@ if(TARGET tactex_dds)
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_outputs.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_goal.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_params.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_params.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/tactex_cli_progress.cpp)
   target_link_libraries(tactex PRIVATE tactex::dds tactex::scenes tactex_version nlohmann_json::nlohmann_json yaml-cpp
                                      Threads::Threads)
   # `tactex params --backend-params sim` lists the sim options (header only: no ODE linked)

@@ -1,6 +1,8 @@
 #pragma once
 // Pieces of the tactex client CLI shared by its translation units.
 #include <optional>
+#include <chrono>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,31 @@ Replay ReadReplay(const std::string& report_path);
 
 /// Builds the goal (object, estimate, label); throws std::invalid_argument.
 dds::GoalSpec MakeGoal(const ObjectArgs& args);
+
+/// The live line of `tactex explore` on stderr (a terminal only): a bar, the
+/// step, contacts, rate and ETA, attractive sources and reconfigurations,
+/// fitted to the terminal's width and redrawn in place at most 10 times a
+/// second. Thread-safe.
+class ProgressBar {
+ public:
+  ProgressBar(int steps, bool enabled);
+  void Update(const exploration::ProgressSample& p);
+  void Event(const exploration::ReconfigurationEvent& e);
+  /// the last line, then a newline
+  void Done();
+
+ private:
+  void Draw(bool force);
+  std::mutex m_;
+  int steps_;
+  bool enabled_;
+  exploration::ProgressSample last_;
+  int small_ = 0, large_ = 0;
+  std::chrono::steady_clock::time_point drawn_{};
+  bool started_ = false;
+  std::chrono::steady_clock::time_point t0_{};
+  int step0_ = 0;
+};
 
 /// The counters of a run, for report.json.
 struct RunInfo {
