@@ -15,7 +15,7 @@ set_source_files_properties(${TACTEX_ROS2_IDL} PROPERTIES GENERATED TRUE)
 idlc_generate(TARGET tactex_cyclone_types FILES ${TACTEX_NATIVE_IDL} ${TACTEX_ROS2_IDL} DEFAULT_EXTENSIBILITY final)
 add_dependencies(tactex_cyclone_types tactex_ros2_idl)
 
-add_executable(tactex_cyclone_client tactex_cyclone_client.cpp)
+add_executable(tactex_cyclone_client tactex_cyclone_client.cpp cyclone_ros2.cpp)
 target_link_libraries(tactex_cyclone_client PRIVATE tactex_cyclone_types CycloneDDS::ddsc OpenSSL::Crypto)
 target_compile_definitions(tactex_cyclone_client PRIVATE TACTEX_CYCLONE_WITH_ROS2)
 target_compile_options(tactex_cyclone_client PRIVATE -Wno-missing-field-initializers)
