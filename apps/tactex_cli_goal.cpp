@@ -82,7 +82,7 @@ dds::GoalSpec MakeGoal(const ObjectArgs& a) {
       o.X_WO = hal::PoseFromXyzRpy({a.pose[0], a.pose[1], a.pose[2]}, {k * a.pose[3], k * a.pose[4], k * a.pose[5]});
     } else {
       // in front of the hand's home pose (the paper's "close placement")
-      o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+      o.X_WO.translation() = hal::DefaultObjectPosition();
     }
     g.scene_name = "object:" + a.kind;
   }

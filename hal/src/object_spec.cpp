@@ -89,6 +89,8 @@ Eigen::Vector3d ObjectSpec::LocalHalfExtents() const {
   return Eigen::Vector3d::Zero();
 }
 
+Eigen::Vector3d DefaultObjectPosition() { return {0.38, 0.0, 0.27}; }
+
 Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *

@@ -147,12 +147,17 @@ def main():
         return rc
     finally:
         if server.poll() is None:
-            server.send_signal(signal.SIGINT)
-            try:
-                server.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                server.kill()
-                server.wait()
+            stop_server(server, 10)
+
+
+def stop_server(server, timeout_s):
+    """SIGINT, then SIGKILL if it is still running after timeout_s."""
+    server.send_signal(signal.SIGINT)
+    try:
+        server.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        server.kill()
+        server.wait()
 
 
 def start_server(args, log_path, env):
@@ -224,12 +229,7 @@ def compare_with_fetched_pcd(a, run, server_args, env, client_out, domain, name)
         print("[driver] the last PointCloud2 holds cloud.pcd's points, in order (float32 equality)", flush=True)
         return 0
     finally:
-        server.send_signal(signal.SIGINT)
-        try:
-            server.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            server.wait()
+        stop_server(server, 20)
 
 
 def server_stats(log):

@@ -269,7 +269,7 @@ void Ros2Face::TakeSendGoals(std::vector<GoalIn>* goals) {
         o.radius = goal.radius();
         o.length = goal.length();
         o.size = Eigen::Vector3d(goal.size()[0], goal.size()[1], goal.size()[2]);
-        o.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);  // in front of the hand's home pose
+        o.X_WO.translation() = hal::DefaultObjectPosition();
         spec.object = o;
         spec.scene_name = "object:" + goal.object_kind();
       } else {

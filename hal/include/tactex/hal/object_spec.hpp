@@ -30,6 +30,10 @@ const char* ObjectKindName(ObjectSpec::Kind k);
 /// Parses "sphere", "cylinder", "box", "capsule", "mesh"; throws otherwise.
 ObjectSpec::Kind ParseObjectKind(const std::string& s);
 
+/// Where an object goes when a goal names none: in front of the shipped
+/// hand's home pose (the paper's close placement), world frame [m].
+Eigen::Vector3d DefaultObjectPosition();
+
 /// Pose from x, y, z [m] and roll, pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)).
 Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
 /// Roll, pitch, yaw [rad] of R for PoseFromXyzRpy (Eigen's Z-Y-X Euler angles).
