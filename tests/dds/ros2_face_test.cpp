@@ -250,8 +250,14 @@ TEST(Ros2Face, AnActionGoalRunsEndToEndWithFeedbackCloudJointStatesAndResult) {
   EXPECT_GT(res->result().contacts(), 0);
   EXPECT_TRUE(res->result().has_quality());
 
-  // feedback of this goal, in step order
-  const auto fb = TakeAll<ta::Explore_FeedbackMessage_>(a.feedback);
+  // feedback of this goal, in step order, through its last step (a sample
+  // may still be in flight when the result's reply came: another topic)
+  std::vector<ta::Explore_FeedbackMessage_> fb;
+  Eventually([&] {
+    auto v = TakeAll<ta::Explore_FeedbackMessage_>(a.feedback);
+    fb.insert(fb.end(), v.begin(), v.end());
+    return !fb.empty() && fb.back().feedback().step() == res->result().steps();
+  }, 5000ms);
   ASSERT_FALSE(fb.empty());
   int last_step = -1;
   for (const auto& f : fb) {

@@ -121,6 +121,7 @@ class Ros2Face final : public GoalTap {
   void ReplyResult(const PendingReply& to, const Goal* g);
   void PublishStatusArray();  // under mu_
   void PublishCloud(Goal& g, bool final);  // under mu_
+  void WriteFeedback(Goal& g, const exploration::ProgressSample& p);  // under mu_
   Goal* Find(const GoalId& id);
   void UpdateFollowed();  // under mu_
 

@@ -42,6 +42,7 @@ struct Ros2Face::Goal {
   double time_s = 0.0;
   int small = 0, large = 0;
   Clock::time_point last_cloud{}, last_feedback{};
+  std::optional<exploration::ProgressSample> held_feedback;  ///< the last one the interval held back
   bool cloud_dirty = false;
 };
 

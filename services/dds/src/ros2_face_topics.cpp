@@ -115,6 +115,7 @@ void Ros2Face::OnResult(const GoalId& id, const GoalResult& r) {
     attractive_->write(&a);
   }
   if (!g->ros) return;
+  if (g->held_feedback) WriteFeedback(*g, *g->held_feedback);  // the goal's last step, before its result
   ta::Explore_Result_ m;
   m.final_state(RosStatus(r.state));
   m.reason_code(static_cast<std::uint8_t>(r.code));
@@ -140,8 +141,17 @@ void Ros2Face::OnProgress(const GoalId& id, const exploration::ProgressSample& p
   g->time_s = p.time_s;
   if (!g->ros) return;
   const auto now = Clock::now();
-  if (now - g->last_feedback < kFeedbackInterval && p.state != exploration::ControlState::kFinished) return;
+  if (now - g->last_feedback < kFeedbackInterval && p.state != exploration::ControlState::kFinished) {
+    g->held_feedback = p;  // written at the end if nothing newer goes out (the last step always does)
+    return;
+  }
   g->last_feedback = now;
+  WriteFeedback(*g, p);
+}
+
+void Ros2Face::WriteFeedback(Goal& g, const exploration::ProgressSample& p) {
+  g.held_feedback.reset();
+  const GoalId& id = g.id;
   ta::Explore_FeedbackMessage_ f;
   f.goal_id().uuid(id);
   f.feedback().step(p.step);
@@ -150,8 +160,8 @@ void Ros2Face::OnProgress(const GoalId& id, const exploration::ProgressSample& p
   f.feedback().attractive_initial(p.attractive_initial);
   f.feedback().attractive_remaining(p.attractive_remaining);
   f.feedback().state(exploration::ControlStateName(p.state));
-  f.feedback().reconfigurations_small(g->small);
-  f.feedback().reconfigurations_large(g->large);
+  f.feedback().reconfigurations_small(g.small);
+  f.feedback().reconfigurations_large(g.large);
   feedback_->write(&f);
 }
 
