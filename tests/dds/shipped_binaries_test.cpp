@@ -287,9 +287,11 @@ TEST(ShippedBinaries, ARestartedServerNeverRunsAGoalAcceptedBefore) {
   EXPECT_EQ(Slurp(dir + "/server.log").find(ToString(done) + " from " + client.client_id() + " ACCEPTED"),
             std::string::npos);
 
-  // and new goals run
-  const GoalId fresh = client.SendGoal(SphereGoal(50));
-  auto end_fresh = client.WaitForEnd(fresh, kWait);
+  // and new goals run (sent by the client that knows only the new instance:
+  // `client`, which waits through restarts, still counts the killed one as
+  // alive and may pick it as the least loaded)
+  const GoalId fresh = resend.SendGoal(SphereGoal(50));
+  auto end_fresh = resend.WaitForEnd(fresh, kWait);
   ASSERT_TRUE(end_fresh.has_value());
   EXPECT_EQ(end_fresh->state, GoalState::kSucceeded);
   kill(second.pid, SIGTERM);
