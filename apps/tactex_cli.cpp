@@ -44,12 +44,14 @@ struct Common {
   std::string instance;  ///< explore: the instance of the service; empty = the least loaded
   std::string qos;
   std::string security;  ///< DDS Security directory (scripts/make_security.sh); empty: off
+  dds::TransportConfig transport;  ///< --transport, --discovery-server
   dds::ClientConfig Client() const {
     dds::ClientConfig cc;
     cc.domain_id = domain;
     cc.service_name = service;
     cc.qos_profile_file = qos;
     cc.security_dir = security;
+    cc.transport = transport;
     return cc;
   }
 };
@@ -63,6 +65,13 @@ struct LocalService {
   bool verbose = false;
   std::string log_level = "warn";  ///< the local service's lines at or above it on stderr (--verbose: info)
 };
+
+// the host an instance of the client's service announced ("" if not seen)
+std::string HostOf(const dds::ExplorationClient& client, const std::string& instance) {
+  for (const auto& d : client.Instances())
+    if (d.instance == instance) return d.host;
+  return "";
+}
 
 int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls, int steps,
             const std::string& out_dir, const std::vector<std::string>& params, double timeout_s,
@@ -172,7 +181,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   }
   client.SendGoal(goal);
   std::cerr << "goal " << dds::ToString(id) << " sent to '" << conn.service << "' instance " << client.InstanceOf(id)
-            << " (client " << client.client_id() << ", cancel token " << client.CancelToken(id) << ")\n";
+            << " on host " << HostOf(client, client.InstanceOf(id)) << " (client " << client.client_id() << ", cancel token " << client.CancelToken(id) << ")\n";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   // after a Ctrl-C: the cancel's answer and the result within this, else partial outputs
   constexpr auto kCancelWait = 1500ms;
@@ -258,6 +267,7 @@ int Explore(const Common& c, const cli::ObjectArgs& obj, const LocalService& ls,
   info.scene = goal.scene_name;
   info.service = conn.service;
   info.instance = client.InstanceOf(id);
+  info.instance_host = HostOf(client, info.instance);
   info.local = local;
   info.object = goal.object;
   info.params = goal.params;
@@ -393,6 +403,13 @@ int main(int argc, char** argv) {
     s->add_option("--qos", c.qos, "Fast DDS XML QoS profile file");
     s->add_option("--security", c.security, "DDS Security: this client's directory from scripts/make_security.sh")
         ->check(CLI::ExistingDirectory);
+    s->add_option("--transport", c.transport.kind,
+                  "auto (shared memory on this host + UDPv4; default), udp (UDPv4 only: the service on other "
+                  "hosts), localhost")
+        ->check(CLI::IsMember({"auto", "udp", "localhost"}));
+    s->add_option("--discovery-server", c.transport.discovery_server,
+                  "Fast DDS Discovery Server(s) HOST:PORT[;HOST:PORT] (fastdds discovery -i ID -l HOST -p PORT; "
+                  "the ID is the position); default: multicast discovery");
   };
 
   auto* explore = app.add_subcommand("explore", "send an exploration goal and write its outputs");
@@ -491,8 +508,10 @@ int main(int argc, char** argv) {
   mesh->add_option("--depth", mesh_depth, "octree depth (2^depth cells across the cloud)")
       ->capture_default_str()
       ->check(CLI::Range(4, 10));
-  auto* list = app.add_subcommand("list", "services on the domain");
+  auto* list = app.add_subcommand("list", "services on the domain: each instance with its host, backend, load, queue");
   add_common(list);
+  bool list_json = false;
+  list->add_flag("--json", list_json, "as a JSON array of objects (one per instance)");
   auto* scenes = app.add_subcommand("scenes", "shipped scenes, one a line, name first");
   bool scenes_json = false;
   scenes->add_flag("--json", scenes_json, "as a JSON list with the paper's reference values");
@@ -509,6 +528,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
+    dds::ParseDiscoveryServers(c.transport.discovery_server, "--discovery-server");
     if (*explore) {
       if (out_dir.empty()) throw std::invalid_argument("--out DIR is required (the folder for the outputs)");
       if (!replay.empty()) {
@@ -528,6 +548,9 @@ int main(int argc, char** argv) {
       }
       if (obj.scene.empty() && obj.kind.empty()) throw std::invalid_argument("give --scene NAME or --object KIND");
       if (!mesh_units.empty()) obj.mesh_scale = mesh_units == "mm" ? 0.001 : mesh_units == "cm" ? 0.01 : 1.0;
+      if (ls.enabled && (*explore->get_option("--transport") || *explore->get_option("--discovery-server")))
+        throw std::invalid_argument("--transport and --discovery-server reach a remote service: a --local one is "
+                                    "private to this process (drop --local, or drop them)");
       if (!ls.enabled && (!ls.backend_options.empty() || !ls.config_file.empty()))
         throw std::invalid_argument("--backend-options and --config configure the --local service: give --local");
       return Explore(c, obj, ls, steps, out_dir, params, timeout_s, strategy, quiet, params_file, preset, force);
@@ -537,10 +560,9 @@ int main(int argc, char** argv) {
     if (*mesh) return cli::MakeMesh(mesh_dir, mesh_depth);
     if (*cancel) return Cancel(c, goal_id, token);
     if (*list) {
-      for (const auto& s : dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos, c.security))
-        std::cout << s.name << "  instance " << s.instance << "  backend " << s.backend << "  host " << s.host
-                  << " pid " << s.pid << "  running " << s.running << "/" << s.max_concurrent_goals << "  queued "
-                  << s.queued << "/" << s.max_queued_goals << "\n";
+      std::cout << cli::ServiceListing(
+          dds::ExplorationClient::ListServices(c.domain, 1500ms, c.qos, c.security, c.transport),
+          *list->get_option("--service") ? c.service : std::string(), list_json);
       return 0;
     }
     if (*params_cmd) {

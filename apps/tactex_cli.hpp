@@ -70,6 +70,7 @@ class ProgressBar {
 struct RunInfo {
   std::string backend, scene, service;
   std::string instance;  ///< the service instance that ran (or kept) the goal
+  std::string instance_host;  ///< the host that instance announced (empty: not known)
   std::string strategy = "field";
   bool local = false;
   std::optional<hal::ObjectSpec> object;  ///< the scene object, for plots
@@ -87,6 +88,11 @@ struct RunInfo {
   std::string backend_options;
   bool backend_options_known = false;
 };
+
+/// `tactex list`: one line per instance (name, instance, host, pid, backend,
+/// running/capacity, queued/queue), or a JSON array; only `service`'s
+/// instances when it is not empty.
+std::string ServiceListing(const std::vector<dds::ServiceDescription>& services, const std::string& service, bool json);
 
 /// One --param NAME=VALUE: a number, a bool as true / false, an enum by
 /// name; throws std::invalid_argument naming the parameter and what it allows.

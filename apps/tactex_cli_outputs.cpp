@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -141,6 +142,7 @@ void WriteReport(const fs::path& p, const dds::GoalResult& r, const RunInfo& inf
   j["scene"] = r.scene_name.empty() ? info.scene : r.scene_name;
   j["service"] = info.service;
   j["instance"] = info.instance;
+  j["instance_host"] = info.instance_host;
   j["local"] = info.local;
   j["strategy"] = info.strategy;
   if (info.object) j["object"] = ObjectJson(*info.object);
@@ -309,6 +311,29 @@ int MakeMesh(const std::string& run_dir, int depth) {
               << " mm, max " << surface["max_distance_mm"].get<double>() << " mm";
   std::cout << "\n";
   return 0;
+}
+
+}  // namespace tactex::cli
+
+namespace tactex::cli {
+
+std::string ServiceListing(const std::vector<dds::ServiceDescription>& services, const std::string& service,
+                           bool json) {
+  nlohmann::json arr = nlohmann::json::array();
+  std::ostringstream text;
+  for (const auto& s : services) {
+    if (!service.empty() && s.name != service) continue;
+    if (json) {
+      arr.push_back({{"name", s.name}, {"instance", s.instance}, {"host", s.host}, {"pid", s.pid},
+                     {"backend", s.backend}, {"running", s.running}, {"max_concurrent_goals", s.max_concurrent_goals},
+                     {"queued", s.queued}, {"max_queued_goals", s.max_queued_goals}});
+      continue;
+    }
+    text << s.name << "  instance " << s.instance << "  host " << s.host << "  pid " << s.pid << "  backend "
+         << s.backend << "  running " << s.running << "/" << s.max_concurrent_goals << "  queued " << s.queued << "/"
+         << s.max_queued_goals << "\n";
+  }
+  return json ? arr.dump(2) + "\n" : text.str();
 }
 
 }  // namespace tactex::cli

@@ -44,7 +44,8 @@ spdlog::level::level_enum SpdLevel(tactex::dds::LogLevel l) {
 int main(int argc, char** argv) {
   CLI::App app{"tactex exploration service (Fast DDS)"};
   app.set_version_flag("--version", tactex::VersionLine("tactex-server"));
-  std::string config_file, backend, name, backend_options, isolation, state_dir, security;
+  std::string config_file, backend, name, backend_options, isolation, state_dir, security, transport,
+      discovery_server;
   int domain = -1, max_goals = 0;
   double step_timeout = 0.0;
   bool no_ros2 = false;
@@ -73,6 +74,13 @@ int main(int argc, char** argv) {
                  "the least important lines shown: debug, info (what the service does; default), warn (what to "
                  "act on: dropped samples, refused requests), error, off")
       ->check(CLI::IsMember({"debug", "info", "warn", "error", "off"}));
+  app.add_option("--transport", transport,
+                 "auto (shared memory to this host's clients + UDPv4; default), udp (UDPv4 only: clients on other "
+                 "hosts, the multi-host profile), localhost (nothing leaves this host); config key dds_transport")
+      ->check(CLI::IsMember({"auto", "udp", "localhost"}));
+  app.add_option("--discovery-server", discovery_server,
+                 "Fast DDS Discovery Server(s) HOST:PORT[;HOST:PORT] (started by fastdds discovery -i ID -l HOST "
+                 "-p PORT; the ID is the position): no multicast; config key discovery_server");
   app.add_flag("--no-ros2", no_ros2,
                "no ROS 2 face (the Explore action, PointCloud2 contacts, /joint_states: docs/PROTOCOL.md); "
                "config key ros2_face");
@@ -98,6 +106,8 @@ int main(int argc, char** argv) {
     if (step_timeout > 0.0) cfg.backend_step_timeout_s = step_timeout;
     if (!security.empty()) cfg.security_dir = security;
     if (no_ros2) cfg.ros2_face = false;
+    if (!transport.empty()) cfg.transport.kind = transport;
+    if (!discovery_server.empty()) cfg.transport.discovery_server = discovery_server;
     if (!state_dir.empty()) cfg.state_dir = state_dir == "none" ? "" : state_dir;
     else if (cfg.state_dir.empty()) {
       const char* xdg = std::getenv("XDG_STATE_HOME");
@@ -109,6 +119,9 @@ int main(int argc, char** argv) {
         cfg, tactex::dds::ExplorationService::LeveledLogFn(
                  [](tactex::dds::LogLevel l, const std::string& s) { Logger()->log(SpdLevel(l), s); }));
     service.Start();
+    Log("on domain " + std::to_string(cfg.domain_id) + ", transport " + cfg.transport.kind +
+        (cfg.transport.discovery_server.empty() ? std::string(", multicast discovery")
+                                                : ", discovery server(s) " + cfg.transport.discovery_server));
     if (cfg.ros2_face && cfg.security_dir.empty())
       Log("ROS 2 face: action /tactex/" + cfg.service_name + "/explore, PointCloud2 /tactex/" + cfg.service_name +
           "/contacts, /joint_states (--no-ros2 turns it off)");

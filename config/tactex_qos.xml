@@ -42,6 +42,24 @@
         </builtin>
       </rtps>
     </participant>
+    <!-- hosts on one network (dds_transport udp): UDPv4 only, no shared
+         memory; data goes unicast, discovery by multicast or, with a
+         discovery server, unicast to it -->
+    <participant profile_name="tactex_participant_udp">
+      <rtps>
+        <name>tactex</name>
+        <userTransports>
+          <transport_id>tactex_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
     <!-- the same, with UDP on 127.0.0.1 only: nothing leaves this host -->
     <participant profile_name="tactex_participant_localhost">
       <rtps>

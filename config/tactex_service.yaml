@@ -12,6 +12,8 @@ client_lost_policy: cancel    # a client gone (shut down, or silent for 3 s): ca
 max_queued_goals: 8           # beyond that: REJECTED queue_full
 max_running_goals_per_client: 0   # quota per client id (0: none); over it: REJECTED quota
 max_queued_goals_per_client: 0
+dds_transport: auto           # auto: shared memory on this host + UDPv4 | udp: UDPv4 only (hosts on one network) | localhost
+discovery_server: ""          # Fast DDS Discovery Server(s) HOST:PORT[;HOST:PORT] (fastdds discovery); empty: multicast discovery
 # security: /etc/tactex/security/service   # DDS Security (scripts/make_security.sh); off: open to the domain
 default_steps: 2500           # paper V: 2500 steps of T = 0.04 s
 max_steps: 100000

@@ -5,7 +5,8 @@ baseline, plots each run and writes results.md and results.json.
 
 usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
                              [--no-baseline] [--presets tactex,paper,naive] [--poses K]
-                             [--tactex PATH]
+                             [--tactex PATH] [--domain D [--service NAME] [--transport udp]
+                             [--discovery-server HOST:PORT]]
 
 --presets: the methods to run, in order: tactex (the defaults, config/presets/tactex.yaml),
 paper (section IV as written, config/presets/paper.yaml) and naive (the baseline on the
@@ -15,6 +16,12 @@ defaults); default tactex,naive (tactex only with --no-baseline).
 initial TCP standoff spread over 5.4-6.6 cm) and writes poses.md / poses.json:
 coverage mean, standard deviation, min and max per scene. One run is a sample of
 a chaotic process; the mean over poses is the figure to compare.
+
+--domain D sends the goals to the pool of service NAME on DDS domain D (every
+tactex-server --name NAME there, on any host) instead of running local
+services: every instance is kept busy, a goal whose instance dies is sent again
+to another (tactex_pool.py), and pool.json records where each run ran, the
+goals sent again, and the goals per minute. The results are the same files.
 """
 import argparse
 import concurrent.futures as cf
@@ -23,6 +30,8 @@ import os
 import subprocess
 import sys
 import time
+
+import tactex_pool
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -39,20 +48,18 @@ def run(cmd, log_path):
 METHODS = {"tactex": [], "paper": ["--preset", "paper"], "naive": ["--strategy", "naive"]}
 
 
-def explore(tactex, scene, outdir, steps, strategy, standoff=None):
-    os.makedirs(outdir, exist_ok=True)
-    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
+def explore_args(scene, outdir, steps, strategy, standoff=None):
+    """`tactex explore` arguments of one run (after the service's: --local or the pool's)."""
+    cmd = ["--scene", scene, "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
     if steps:
         cmd += ["--steps", str(steps)]
     if standoff is not None:
         cmd += ["--param", "init.standoff=%.4f" % standoff]
-    # the run's log goes in once tactex has written its outputs (it refuses a
-    # folder holding other files; --force replaces only its own outputs)
-    log = os.path.join(outdir, "explore.log")
-    if os.path.exists(log):
-        os.remove(log)
-    rc, wall = run(cmd, outdir + ".explore.log")
-    os.replace(outdir + ".explore.log", log)
+    return cmd
+
+
+def finish(scene, strategy, outdir, rc, wall, standoff=None, attempts=None):
+    """One run's record once its outputs are written (plots the default pose's)."""
     if rc == 0 and standoff is None:
         subprocess.call([sys.executable, os.path.join(HERE, "tactex_plot.py"), outdir],
                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -61,7 +68,48 @@ def explore(tactex, scene, outdir, steps, strategy, standoff=None):
     if os.path.exists(path):
         with open(path) as f:
             report = json.load(f)
-    return {"scene": scene, "strategy": strategy, "rc": rc, "wall_s": wall, "report": report, "dir": outdir}
+    r = {"scene": scene, "strategy": strategy, "rc": rc, "wall_s": wall, "report": report, "dir": outdir}
+    if attempts is not None:
+        r["attempts"] = attempts
+    return r
+
+
+def explore(tactex, scene, outdir, steps, strategy, standoff=None):
+    os.makedirs(outdir, exist_ok=True)
+    cmd = [tactex, "explore", "--local"] + explore_args(scene, outdir, steps, strategy, standoff)
+    # the run's log goes in once tactex has written its outputs (it refuses a
+    # folder holding other files; --force replaces only its own outputs)
+    log = os.path.join(outdir, "explore.log")
+    if os.path.exists(log):
+        os.remove(log)
+    rc, wall = run(cmd, outdir + ".explore.log")
+    os.replace(outdir + ".explore.log", log)
+    return finish(scene, strategy, outdir, rc, wall, standoff)
+
+
+def run_batch(a, specs, pool=None):
+    """specs: [(scene, outdir, steps, strategy, standoff)]; locally with --jobs
+    processes, or on the pool. Records in spec order."""
+    if pool is None:
+        with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+            futs = [ex.submit(explore, a.tactex, *sp) for sp in specs]
+            for f in cf.as_completed(futs):
+                r = f.result()
+                print("%-28s %-6s rc=%d %.1f s" % (r["scene"], r["strategy"], r["rc"], r["wall_s"]), flush=True)
+            return [f.result() for f in futs]
+    by_dir = {sp[1]: sp for sp in specs}
+
+    def command(key, outdir):
+        sp = by_dir[outdir]
+        return explore_args(sp[0], outdir, sp[2], sp[3], sp[4])
+
+    def done(key, outdir, rc, wall, attempts):
+        sp = by_dir[outdir]
+        r = finish(sp[0], sp[3], outdir, rc, wall, sp[4], attempts)
+        print("%-28s %-6s rc=%d %.1f s on %s" % (sp[0], sp[3], rc, wall, attempts[-1]["host"]), flush=True)
+        return r
+
+    return pool.run([("%s/%s" % (sp[3], os.path.basename(sp[1])), sp[1]) for sp in specs], command, done)
 
 
 def row(r, paper):
@@ -134,6 +182,22 @@ def write_poses(out, results, jobs, k):
     return "\n".join(lines)
 
 
+def write_pool(out, pool, results, wall_s):
+    """pool.json: where each run ran, the goals sent again after their instance died."""
+    summary = pool.summary()
+    summary["wall_s"] = round(wall_s, 1)
+    summary["goals"] = len(results)
+    summary["goals_per_minute"] = round(60.0 * len(results) / wall_s, 2) if wall_s > 0 else None
+    summary["runs"] = [{"dir": os.path.relpath(r["dir"], out), "rc": r["rc"], "attempts": r.get("attempts", [])}
+                       for r in results]
+    with open(os.path.join(out, "pool.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    per = ", ".join("%s on %s: %d" % (k, v["host"], v["goals"]) + (" (died)" if v["died"] else "")
+                    for k, v in sorted(summary["instances"].items()))
+    print("pool: %d goals in %.1f s (%s goals/min); %s; %d sent again after their instance died "
+          "(pool.json)" % (len(results), wall_s, summary["goals_per_minute"], per, len(summary["resent"])))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="experiments")
@@ -144,7 +208,15 @@ def main():
     ap.add_argument("--presets", default="", help="methods, comma-separated: tactex, paper, naive")
     ap.add_argument("--poses", type=int, default=0, help="also run K start poses per scene (K >= 2)")
     ap.add_argument("--tactex", default=os.path.join(ROOT, "build", "apps", "tactex"))
+    ap.add_argument("--domain", type=int, default=None,
+                    help="send the goals to the service pool on this DDS domain instead of local services")
+    ap.add_argument("--service", default="tactex", help="the pool's service name (with --domain)")
+    ap.add_argument("--transport", default="", choices=["", "auto", "udp", "localhost"],
+                    help="the clients' transport (with --domain; tactex explore --transport)")
+    ap.add_argument("--discovery-server", default="", help="HOST:PORT[;...] (with --domain)")
     a = ap.parse_args()
+    if a.domain is None and (a.transport or a.discovery_server or a.service != "tactex"):
+        ap.error("--service, --transport and --discovery-server address a pool: give --domain")
     if a.poses != 0 and not 2 <= a.poses <= 20:
         ap.error("--poses must be 0 (off) or in [2, 20]")
     if a.steps < 0 or a.steps > 100000:
@@ -165,28 +237,27 @@ def main():
         ap.error("--presets: unknown method(s) %s (tactex, paper, naive)" % ", ".join(bad))
     os.makedirs(a.out, exist_ok=True)
     jobs = [(s, st) for st in strategies for s in scenes]
-    results = []
-    with cf.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futs = [pool.submit(explore, a.tactex, s, os.path.join(a.out, st, s), a.steps, st) for s, st in jobs]
-        for f in cf.as_completed(futs):
-            r = f.result()
-            print("%-28s %-6s rc=%d %.1f s" % (r["scene"], r["strategy"], r["rc"], r["wall_s"]), flush=True)
-            results.append(r)
-    order = {(s, st): i for i, (s, st) in enumerate(jobs)}
-    results.sort(key=lambda r: order[(r["scene"], r["strategy"])])
+    pool = None
+    if a.domain is not None:
+        try:
+            pool = tactex_pool.Pool(a.tactex, a.domain, a.service, a.transport, a.discovery_server)
+        except tactex_pool.PoolError as e:
+            ap.error(str(e))
+    t0 = time.time()
+    results = run_batch(a, [(s, os.path.join(a.out, st, s), a.steps, st, None) for s, st in jobs], pool)
     rows = [row(r, catalogue) for r in results]
     print(write_tables(a.out, rows))
     print("results written to %s/results.md and results.json" % a.out)
     ok = all(r["rc"] == 0 for r in results)
     if a.poses:
-        pose_runs = []
-        with cf.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-            futs = [pool.submit(explore, a.tactex, s, os.path.join(a.out, "poses", st, "%s_%.4f" % (s, d)),
-                                a.steps, st, d) for s, st in jobs for d in standoffs(a.poses)]
-            pose_runs = [f.result() for f in futs]
+        pose_runs = run_batch(a, [(s, os.path.join(a.out, "poses", st, "%s_%.4f" % (s, d)), a.steps, st, d)
+                                  for s, st in jobs for d in standoffs(a.poses)], pool)
         print(write_poses(a.out, pose_runs, jobs, a.poses))
         print("start-pose statistics written to %s/poses.md and poses.json" % a.out)
         ok = ok and all(r["rc"] == 0 for r in pose_runs)
+        results = results + pose_runs
+    if pool is not None:
+        write_pool(a.out, pool, results, time.time() - t0)
     return 0 if ok else 1
 
 

@@ -8,6 +8,7 @@ find_package(OpenSSL REQUIRED)
 add_library(tactex_dds SHARED
   src/protocol.cpp
   src/service_config.cpp
+  src/transport.cpp
   src/dds_participant.cpp
   src/idl_conversion.cpp
   src/goal_validation.cpp

@@ -18,6 +18,7 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Token.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -271,25 +272,47 @@ void AddSecurity(const std::string& dir, fdds::DomainParticipantQos& qos) {
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+// A discovery CLIENT of the servers listed (ids by position, as
+// `fastdds discovery -i ID` names them): it announces itself to them alone and
+// learns from them the participants it shares a topic with.
+void UseDiscoveryServers(const std::string& list, fdds::DomainParticipantQos& qos) {
+  ParseDiscoveryServers(list);  // the clear error first
+  eprosima::fastdds::rtps::RemoteServerList_t servers;
+  if (!eprosima::fastdds::rtps::load_environment_server_info(list, servers) || servers.empty())
+    throw std::invalid_argument("discovery_server '" + list + "': Fast DDS cannot resolve it (HOST:PORT[;HOST:PORT])");
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  d.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  d.m_DiscoveryServers = servers;
+}
+
+// The participant profile of a transport kind; TACTEX_DDS_LOCALHOST=1 makes
+// "auto" this host only (the tests' environment), TACTEX_DDS_TRANSPORT=private
+// (`tactex explore --local`) overrides every kind.
+std::string ProfileOf(const TransportConfig& t, bool priv) {
+  const char* lh = std::getenv("TACTEX_DDS_LOCALHOST");
+  if (priv || t.kind == "localhost" || (t.kind == "auto" && lh && std::string(lh) == "1"))
+    return "tactex_participant_localhost";
+  return t.kind == "udp" ? "tactex_participant_udp" : "tactex_participant";
+}
+
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& qos_file, const std::string& name,
-                         std::function<void(const ParticipantId&)> on_lost, const std::string& security_dir) {
+                         std::function<void(const ParticipantId&)> on_lost, const std::string& security_dir,
+                         const TransportConfig& transport) {
+  ValidateTransport(transport);
   LoadQosProfiles(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
-  // TACTEX_DDS_LOCALHOST=1: UDP bound to 127.0.0.1 (and shared memory), so
-  // nothing this participant sends leaves the host (tests)
-  const char* lh = std::getenv("TACTEX_DDS_LOCALHOST");
   const char* tr = std::getenv("TACTEX_DDS_TRANSPORT");
   const bool priv = tr && std::string(tr) == "private";
-  const std::string profile =
-      priv || (lh && std::string(lh) == "1") ? "tactex_participant_localhost" : "tactex_participant";
+  const std::string profile = ProfileOf(transport, priv);
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
   if (priv) MakePrivate(qos);
+  else if (!transport.discovery_server.empty()) UseDiscoveryServers(transport.discovery_server, qos);
   static std::once_flag shm_once;  // shared memory in use: clear what dead processes left
-  if (!priv) std::call_once(shm_once, RemoveZombieShm);
+  if (!priv && profile != "tactex_participant_udp") std::call_once(shm_once, RemoveZombieShm);
   if (!security_dir.empty()) {
     AddSecurity(security_dir, qos);
     secure_ = true;

@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "tactex/dds/transport.hpp"
 #include "tactex_msgsPubSubTypes.h"
 
 namespace tactex::dds::detail {
@@ -97,9 +98,11 @@ class Participant {
   /// (it shut down) or dropped (its lease ran out: killed, or cut off).
   /// `security_dir` (optional): DDS Security with the files of a directory
   /// made by scripts/make_security.sh (std::invalid_argument naming a
-  /// missing file).
+  /// missing file). `transport`: the profile (auto, udp, localhost) and the
+  /// discovery servers, if any (std::invalid_argument when not valid).
   Participant(int domain_id, const std::string& qos_file, const std::string& name,
-              std::function<void(const ParticipantId&)> on_lost = {}, const std::string& security_dir = {});
+              std::function<void(const ParticipantId&)> on_lost = {}, const std::string& security_dir = {},
+              const TransportConfig& transport = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

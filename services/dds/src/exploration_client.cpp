@@ -135,7 +135,7 @@ ExplorationClient::Impl::Impl(ClientConfig config, ClientCallbacks callbacks)
   part_ = std::make_unique<detail::Participant>(config_.domain_id, config_.qos_profile_file,
                                                 "tactex-client-" + config_.client_id.substr(0, 8),
                                                 std::function<void(const detail::ParticipantId&)>(),
-                                                config_.security_dir);
+                                                config_.security_dir, config_.transport);
   goal_w_ = part_->Writer<msg::GoalRequestPubSubType>(TopicName(s, "goal"), "goal_writer", ManyInstancesW);
   command_w_ = part_->Writer<msg::GoalCommandPubSubType>(TopicName(s, "command"), "command_writer", KeylessW);
   // the goal topics through a filter on our client id: the service's writers
@@ -550,9 +550,11 @@ std::uint64_t ExplorationClient::malformed_samples() const { return impl_->part_
 
 std::vector<ServiceDescription> ExplorationClient::ListServices(int domain_id, Duration listen,
                                                                 const std::string& qos_profile_file,
-                                                                const std::string& security_dir) {
+                                                                const std::string& security_dir,
+                                                const TransportConfig& transport) {
   detail::Participant part(domain_id, qos_profile_file.empty() ? DefaultQosProfileFile() : qos_profile_file,
-                           "tactex-list", std::function<void(const detail::ParticipantId&)>(), security_dir);
+                           "tactex-list", std::function<void(const detail::ParticipantId&)>(), security_dir,
+                           transport);
   fdds::DataReader* r =
       part.Reader<msg::ServiceInfoPubSubType>(detail::kServicesTopic, "service_reader", nullptr, ManyInstancesR);
   std::this_thread::sleep_for(listen);

@@ -60,6 +60,7 @@ void ServiceConfig::Validate() const {
         "in [0, 1024] (0: no limit)");
   Range(std::isfinite(backend_start_timeout_s) && backend_start_timeout_s >= 1.0 && backend_start_timeout_s <= 3600.0,
         "backend_start_timeout_s", "in [1, 3600] s");
+  ValidateTransport(transport, "service config: ");
 }
 
 ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) {
@@ -109,6 +110,8 @@ ServiceConfig ParseServiceConfig(const std::string& yaml_text, ServiceConfig c) 
       else if (key == "max_running_goals_per_client") c.max_running_goals_per_client = v.as<int>();
       else if (key == "max_queued_goals_per_client") c.max_queued_goals_per_client = v.as<int>();
       else if (key == "security") c.security_dir = v.as<std::string>();
+      else if (key == "dds_transport") c.transport.kind = v.as<std::string>();
+      else if (key == "discovery_server") c.transport.discovery_server = v.as<std::string>();
       else throw std::invalid_argument("service config: unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("service config '" + key + "': wrong value type (" + e.what() + ")");
@@ -153,6 +156,8 @@ std::string ToYaml(const ServiceConfig& c) {
   out << YAML::Key << "max_running_goals_per_client" << YAML::Value << c.max_running_goals_per_client;
   out << YAML::Key << "max_queued_goals_per_client" << YAML::Value << c.max_queued_goals_per_client;
   out << YAML::Key << "security" << YAML::Value << c.security_dir;
+  out << YAML::Key << "dds_transport" << YAML::Value << c.transport.kind;
+  out << YAML::Key << "discovery_server" << YAML::Value << c.transport.discovery_server;
   out << YAML::EndMap;
   return out.c_str();
 }

@@ -10,7 +10,7 @@ ServiceEndpoints::ServiceEndpoints(const ServiceConfig& config, std::function<vo
                                    std::function<void()> on_sample) {
   const std::string& s = config.service_name;
   part = std::make_unique<Participant>(config.domain_id, config.qos_profile_file, "tactex-service-" + s,
-                                       std::move(on_lost), config.security_dir);
+                                       std::move(on_lost), config.security_dir, config.transport);
   // the goal topics are keyless: one KEEP_LAST history per writer (depths in
   // the QoS file), nothing registered or unregistered per goal
   auto keyless = [](fdds::DataWriterQos& q) { KeylessLimits(q.resource_limits(), q.history()); };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tactex/dds/protocol.hpp"
+#include "tactex/dds/transport.hpp"
 
 namespace tactex::dds {
 
@@ -28,6 +29,9 @@ struct ClientConfig {
   /// (the service's config names its own); empty: off. With it, client_id
   /// defaults to the certificate's CN, the only id the service accepts.
   std::string security_dir;
+  /// The transport profile and the discovery servers (see TransportConfig);
+  /// a client reaches a service only over a transport both have.
+  TransportConfig transport;
 };
 
 /// Callbacks run on DDS listener threads; keep them short. Exceptions are
@@ -114,7 +118,8 @@ class ExplorationClient {
   /// announcements), by name then instance.
   static std::vector<ServiceDescription> ListServices(int domain_id, Duration listen,
                                                       const std::string& qos_profile_file = {},
-                                                      const std::string& security_dir = {});
+                                                      const std::string& security_dir = {},
+                                                      const TransportConfig& transport = {});
 
  private:
   class Impl;

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "tactex/dds/transport.hpp"
+
 namespace tactex::dds {
 
 /// Configuration of one ExplorationService, from YAML and the command line.
@@ -83,6 +85,11 @@ struct ServiceConfig {
   /// (builtin.AES-GCM-GMAC), and each goal's client id must be its sender's
   /// certificate CN. Empty: off, and anyone on the domain can join.
   std::string security_dir;
+  /// How the service's participant reaches clients: keys `dds_transport`
+  /// (auto | udp | localhost) and `discovery_server` (HOST:PORT[;...]);
+  /// see TransportConfig. Between hosts: udp, with a discovery server where
+  /// the network has no multicast or many participants.
+  TransportConfig transport;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void Validate() const;
 };

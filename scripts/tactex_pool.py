@@ -1,0 +1,160 @@
+"""A batch of exploration goals on a service pool: every instance of one
+service name on a DDS domain, on this host or others (tactex-server --name).
+
+Each goal is one `tactex explore --instance ID` process, sent to the instance
+with the most free slots (its max_concurrent_goals plus one queued goal, so an
+instance starts its next goal while the client of the one after connects).
+The instances come from `tactex list --json`, looked up again every few
+seconds, so instances that join are used. A goal whose instance died (ABORTED
+service_lost, or the instance gone before the goal was sent) is sent again to
+another instance, and its attempts are recorded; every other end (SUCCEEDED,
+ABORTED by its own backend, CANCELED, REJECTED for a bad goal) is the goal's
+result and never sent again, so each goal runs to an end exactly once.
+
+Used by tactex_experiments.py --domain and tactex_sweep.py --domain.
+"""
+import json
+import os
+import subprocess
+import threading
+import time
+
+LIST_EVERY_S = 3.0      # a listing listens 1.5 s; instances that join are used from the next
+WAIT_FOR_POOL_S = 60.0  # no instance seen this long: the batch fails
+MAX_ATTEMPTS = 5        # a goal sent this often to instances that died is given up
+
+
+class PoolError(RuntimeError):
+    pass
+
+
+class Pool:
+    def __init__(self, tactex, domain, service="tactex", transport="", discovery_server="", log=None):
+        if not 0 <= domain <= 232:
+            raise PoolError("--domain must be in [0, 232], got %d" % domain)
+        self.tactex = tactex
+        self.common = ["--domain", str(domain), "--service", service]
+        if transport:
+            self.common += ["--transport", transport]
+        if discovery_server:
+            self.common += ["--discovery-server", discovery_server]
+        self.service = service
+        self.log = log or (lambda line: print(line, flush=True))
+        self.lock = threading.Condition()
+        self.instances = {}   # id -> {"host", "capacity", "inflight", "dead", "ran"}
+        self.resent = []      # (goal key, dead instance, its host)
+
+    def list_instances(self):
+        out = subprocess.run([self.tactex, "list", "--json"] + self.common, capture_output=True, text=True,
+                             timeout=30)
+        if out.returncode != 0:
+            raise PoolError("tactex list failed: " + out.stderr.strip())
+        return [s for s in json.loads(out.stdout) if s["name"] == self.service]
+
+    def refresh(self):
+        seen = self.list_instances()
+        with self.lock:
+            for s in seen:
+                i = self.instances.setdefault(s["instance"], {"host": s["host"], "inflight": 0, "dead": False,
+                                                              "ran": 0})
+                i["capacity"] = s["max_concurrent_goals"] + min(1, s["max_queued_goals"])
+            self.lock.notify_all()
+        return seen
+
+    def _pick(self):
+        live = [(k, v) for k, v in self.instances.items() if not v["dead"] and v["capacity"] > v["inflight"]]
+        if not live:
+            return None
+        return max(live, key=lambda kv: (kv[1]["capacity"] - kv[1]["inflight"], kv[0]))[0]
+
+    def run(self, goals, command, finish):
+        """goals: [(key, outdir)]; command(key, outdir) -> the explore arguments
+        after `tactex explore <pool options> --instance ID`; finish(key, outdir, rc,
+        wall_s, attempts) -> the goal's record. Returns the records in goal order."""
+        t0 = time.time()
+        while not self.refresh():
+            if time.time() - t0 > WAIT_FOR_POOL_S:
+                raise PoolError("no instance of service '%s' answered within %.0f s (%s)" %
+                                (self.service, WAIT_FOR_POOL_S, " ".join(self.common)))
+        stop = threading.Event()
+
+        def lister():
+            while not stop.wait(LIST_EVERY_S):
+                try:
+                    self.refresh()
+                except (PoolError, subprocess.SubprocessError, ValueError) as e:
+                    self.log("pool: listing failed: %s" % e)
+
+        threading.Thread(target=lister, daemon=True).start()
+        pending = list(range(len(goals)))
+        attempts = {k: [] for k in range(len(goals))}
+        records = [None] * len(goals)
+        threads = []
+
+        def one(idx, instance):
+            key, outdir = goals[idx]
+            os.makedirs(outdir, exist_ok=True)
+            log_path = outdir + ".explore.log"
+            cmd = [self.tactex, "explore"] + self.common + ["--instance", instance] + command(key, outdir)
+            start = time.time()
+            with open(log_path, "w") as log:
+                rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+            wall = time.time() - start
+            with open(log_path) as f:
+                text = f.read()
+            lost = False
+            report = os.path.join(outdir, "report.json")
+            if rc == 3 and os.path.exists(report):
+                with open(report) as f:
+                    lost = json.load(f).get("reason") == "service_lost"
+            if rc == 2 and ("no instance '%s'" % instance) in text:
+                lost = True  # gone between the listing and the send: nothing ran
+            with self.lock:
+                inst = self.instances[instance]
+                inst["inflight"] -= 1
+                attempts[idx].append({"instance": instance, "host": inst["host"], "rc": rc,
+                                      "instance_lost": lost, "wall_s": round(wall, 2)})
+                if lost:
+                    inst["dead"] = True
+                    self.resent.append((key, instance, inst["host"]))
+                    if len(attempts[idx]) < MAX_ATTEMPTS:
+                        self.log("pool: %s lost with instance %s (host %s); sending it again" %
+                                 (key, instance, inst["host"]))
+                        pending.insert(0, idx)
+                        self.lock.notify_all()
+                        return
+                inst["ran"] += 1
+            os.replace(log_path, os.path.join(outdir, "explore.log"))
+            records[idx] = finish(key, outdir, rc, wall, attempts[idx])
+            with self.lock:
+                self.lock.notify_all()
+
+        no_live_since = None
+        with self.lock:
+            while pending or any(r is None for r in records):
+                choice = self._pick() if pending else None
+                if choice is None:
+                    live = any(not v["dead"] for v in self.instances.values())
+                    no_live_since = None if live else (no_live_since or time.time())
+                    if pending and no_live_since and time.time() - no_live_since > WAIT_FOR_POOL_S and \
+                            not any(v["inflight"] for v in self.instances.values()):
+                        stop.set()
+                        raise PoolError("no live instance of '%s' for %.0f s with %d goal(s) left" %
+                                        (self.service, WAIT_FOR_POOL_S, len(pending)))
+                    self.lock.wait(1.0)
+                    continue
+                idx = pending.pop(0)
+                self.instances[choice]["inflight"] += 1
+                th = threading.Thread(target=one, args=(idx, choice))
+                th.start()
+                threads.append(th)
+        for th in threads:
+            th.join()
+        stop.set()
+        return records
+
+    def summary(self):
+        with self.lock:
+            per = {k: {"host": v["host"], "goals": v["ran"], "died": v["dead"]} for k, v in self.instances.items()}
+            return {"instances": per,
+                    "resent": [{"goal": str(k), "instance": i, "host": h} for k, i, h in self.resent]}
