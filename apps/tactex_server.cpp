@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
         cfg, tactex::dds::ExplorationService::LeveledLogFn(
                  [](tactex::dds::LogLevel l, const std::string& s) { Logger()->log(SpdLevel(l), s); }));
     service.Start();
-    Log("on domain " + std::to_string(cfg.domain_id) + ", transport " + cfg.transport.kind +
+    Log("DDS transport " + cfg.transport.kind +
         (cfg.transport.discovery_server.empty() ? std::string(", multicast discovery")
                                                 : ", discovery server(s) " + cfg.transport.discovery_server));
     if (cfg.ros2_face && cfg.security_dir.empty())

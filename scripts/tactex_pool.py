@@ -95,6 +95,8 @@ class Pool:
             key, outdir = goals[idx]
             os.makedirs(outdir, exist_ok=True)
             log_path = outdir + ".explore.log"
+            if os.path.exists(os.path.join(outdir, "explore.log")):  # an earlier attempt's: --force keeps others
+                os.remove(os.path.join(outdir, "explore.log"))
             cmd = [self.tactex, "explore"] + self.common + ["--instance", instance] + command(key, outdir)
             start = time.time()
             with open(log_path, "w") as log:

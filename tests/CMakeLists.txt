@@ -58,3 +58,12 @@ set_tests_properties(docs.protocol_matches_the_code PROPERTIES LABELS docs TIMEO
 find_program(CHECK_URDF check_urdf REQUIRED)
 add_test(NAME check_urdf_shipped_model COMMAND ${CHECK_URDF} ${CMAKE_SOURCE_DIR}/models/tactex_hand.urdf)
 set_tests_properties(check_urdf_shipped_model PROPERTIES PASS_REGULAR_EXPRESSION "Successfully Parsed XML")
+
+# a service pool across hosts: network namespaces joined by veths as the hosts
+# (needs root; skipped otherwise): `ctest -L hosts`
+foreach(case multicast discovery_server instance_killed)
+  add_test(NAME hosts.pool_${case}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hosts/pool_hosts_test.py ${case} ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR})
+  set_tests_properties(hosts.pool_${case} PROPERTIES LABELS "reliability;hosts" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

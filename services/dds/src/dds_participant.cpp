@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <fastdds/rtps/common/Token.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -285,6 +286,27 @@ void UseDiscoveryServers(const std::string& list, fdds::DomainParticipantQos& qo
   d.m_DiscoveryServers = servers;
 }
 
+// Over UDP alone, a writer with several content-filtered readers cuts a large
+// sample into DATA_FRAGs of the full datagram (65500 bytes less the RTPS
+// headers) and then adds each reader's filter result as inline QoS, which the
+// fragment size does not leave room for: Fast DDS 2.9 logs "Cannot add RTPS
+// submesage to the CDRMessage. Buffer too small" and the sample never arrives
+// (a result or cloud chunk over 64 KB, two clients at once). The fragment size
+// is the smaller of the datagram and a flow controller's bytes per period, so
+// the udp profile's asynchronous writers go through one of 60000 bytes per
+// 1 ms (60 MB/s each, over half a gigabit link), which leaves 5.5 KB for the
+// filter information. Shared memory (4 MiB messages) has the room already.
+constexpr const char* kFragmentFlow = "tactex_udp_fragments";
+
+void AddFragmentFlow(fdds::DomainParticipantQos& qos) {
+  auto fc = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+  fc->name = kFragmentFlow;
+  fc->scheduler = eprosima::fastdds::rtps::FlowControllerSchedulerPolicy::FIFO;
+  fc->max_bytes_per_period = 60000;
+  fc->period_ms = 1;
+  qos.flow_controllers().push_back(fc);
+}
+
 // The participant profile of a transport kind; TACTEX_DDS_LOCALHOST=1 makes
 // "auto" this host only (the tests' environment), TACTEX_DDS_TRANSPORT=private
 // (`tactex explore --local`) overrides every kind.
@@ -311,6 +333,10 @@ Participant::Participant(int domain_id, const std::string& qos_file, const std::
     throw std::runtime_error("QoS profile file '" + qos_file + "' lacks participant profile '" + profile + "'");
   if (priv) MakePrivate(qos);
   else if (!transport.discovery_server.empty()) UseDiscoveryServers(transport.discovery_server, qos);
+  if (profile == "tactex_participant_udp") {
+    AddFragmentFlow(qos);
+    fragment_flow_ = true;
+  }
   static std::once_flag shm_once;  // shared memory in use: clear what dead processes left
   if (!priv && profile != "tactex_participant_udp") std::call_once(shm_once, RemoveZombieShm);
   if (!security_dir.empty()) {
@@ -358,6 +384,8 @@ fdds::DataWriter* Participant::MakeWriter(fdds::Topic* t, const std::string& pro
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile '" + profile + "' (data_writer) not found");
   if (tune) tune(qos);
+  if (fragment_flow_ && qos.publish_mode().kind == fdds::ASYNCHRONOUS_PUBLISH_MODE)
+    qos.publish_mode().flow_controller_name = kFragmentFlow;
   fdds::DataWriter* w = publisher_->create_datawriter(t, qos);
   if (!w) throw std::runtime_error("cannot create a writer on '" + t->get_name() + "' with profile " + profile);
   return w;

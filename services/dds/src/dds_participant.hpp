@@ -170,6 +170,8 @@ class Participant {
   class LossListener;
   std::unique_ptr<LossListener> loss_listener_;
   bool secure_ = false;
+  /// the udp profile: asynchronous writers go through kFragmentFlow (see dds_participant.cpp)
+  bool fragment_flow_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -288,7 +288,8 @@ void ExplorationClient::Impl::OnService(fdds::DataReader* r) {
 
 // the configured instance, else the live one with the lowest load (its
 // announced running and queued goals plus ours sent since, per slot); ties
-// go to the lower instance id
+// go to the first in an order random per client, so clients that start at
+// once with the same view of an idle pool spread over it
 std::string ExplorationClient::Impl::PickInstanceLocked() {
   if (!config_.instance.empty()) {
     auto it = instances_.find(config_.instance);
@@ -303,13 +304,16 @@ std::string ExplorationClient::Impl::PickInstanceLocked() {
   }
   std::string best;
   double best_load = 0.0;
+  std::uint64_t best_rank = 0;
   for (const auto& [id, i] : instances_) {
     if (!AliveLocked(i)) continue;
     const double load = (i.desc.running + i.desc.queued + i.sent_since) /
                         static_cast<double>(std::max(1, i.desc.max_concurrent_goals));
-    if (best.empty() || load < best_load) {
+    const std::uint64_t rank = std::hash<std::string>()(id + config_.client_id);
+    if (best.empty() || load < best_load || (load == best_load && rank < best_rank)) {
       best = id;
       best_load = load;
+      best_rank = rank;
     }
   }
   if (best.empty()) throw std::runtime_error("no live instance of service '" + config_.service_name + "' seen");
