@@ -69,6 +69,7 @@ install(PROGRAMS
   scripts/make_telephone_receiver.py
   scripts/tactex_cylinder_regions.py scripts/tactex_experiments.py scripts/tactex_plot.py scripts/tactex_truth.py
   scripts/tactex_sweep.py
+  scripts/tactex_pool.py scripts/tactex_netns.py scripts/tactex_pool_bench.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/scripts)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     Log("DDS transport " + cfg.transport.kind +
         (cfg.transport.discovery_server.empty() ? std::string(", multicast discovery")
                                                 : ", discovery server(s) " + cfg.transport.discovery_server));
-    if (cfg.ros2_face && cfg.security_dir.empty())
+    if (service.config().ros2_face)  // as in force: the service may have switched it off
       Log("ROS 2 face: action /tactex/" + cfg.service_name + "/explore, PointCloud2 /tactex/" + cfg.service_name +
           "/contacts, /joint_states (--no-ros2 turns it off)");
     if (cfg.security_dir.empty())

@@ -22,6 +22,7 @@ import time
 LIST_EVERY_S = 3.0      # a listing listens 1.5 s; instances that join are used from the next
 WAIT_FOR_POOL_S = 60.0  # no instance seen this long: the batch fails
 MAX_ATTEMPTS = 5        # a goal sent this often to instances that died is given up
+REVIVE_AFTER_S = 6.0    # a lost instance listed again this long after its loss is alive (3 s lease + margin)
 
 
 class PoolError(RuntimeError):
@@ -52,12 +53,19 @@ class Pool:
         return [s for s in json.loads(out.stdout) if s["name"] == self.service]
 
     def refresh(self):
+        started = time.time()
         seen = self.list_instances()
         with self.lock:
             for s in seen:
                 i = self.instances.setdefault(s["instance"], {"host": s["host"], "inflight": 0, "dead": False,
-                                                              "ran": 0})
+                                                              "lost_at": None, "lost": 0, "ran": 0})
                 i["capacity"] = s["max_concurrent_goals"] + min(1, s["max_queued_goals"])
+                # a client counts an instance lost after 3 s without its announcement; one that a
+                # listing begun well after that still finds was only silent, not dead: use it again
+                if i["dead"] and started > i["lost_at"] + REVIVE_AFTER_S:
+                    i["dead"] = False
+                    self.log("pool: instance %s (host %s) announces itself again; sending it goals" %
+                             (s["instance"], s["host"]))
             self.lock.notify_all()
         return seen
 
@@ -92,6 +100,17 @@ class Pool:
         threads = []
 
         def one(idx, instance):
+            try:
+                attempt(idx, instance)
+            except Exception as e:  # a record for every goal, or the batch would wait for it forever
+                self.log("pool: %s failed in the pool's own code: %r" % (goals[idx][0], e))
+                with self.lock:
+                    if records[idx] is None and idx not in pending:
+                        records[idx] = {"goal": str(goals[idx][0]), "rc": -1, "error": repr(e),
+                                        "attempts": attempts[idx]}
+                    self.lock.notify_all()
+
+        def attempt(idx, instance):
             key, outdir = goals[idx]
             os.makedirs(outdir, exist_ok=True)
             log_path = outdir + ".explore.log"
@@ -118,6 +137,8 @@ class Pool:
                                       "instance_lost": lost, "wall_s": round(wall, 2)})
                 if lost:
                     inst["dead"] = True
+                    inst["lost_at"] = time.time()
+                    inst["lost"] += 1
                     self.resent.append((key, instance, inst["host"]))
                     if len(attempts[idx]) < MAX_ATTEMPTS:
                         self.log("pool: %s lost with instance %s (host %s); sending it again" %
@@ -157,6 +178,7 @@ class Pool:
 
     def summary(self):
         with self.lock:
-            per = {k: {"host": v["host"], "goals": v["ran"], "died": v["dead"]} for k, v in self.instances.items()}
+            per = {k: {"host": v["host"], "goals": v["ran"], "died": v["dead"], "times_lost": v["lost"]}
+                   for k, v in self.instances.items()}
             return {"instances": per,
                     "resent": [{"goal": str(k), "instance": i, "host": h} for k, i, h in self.resent]}

@@ -18,7 +18,6 @@ result written.
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 

@@ -5,6 +5,7 @@ usage: tactex_sweep.py [--preset paper|tactex] [--params "dotted.name=value,..."
                        [--backend sim|stub]
                        [--standoffs 0.054,0.057,...] [--jobs J] [--steps N] [--tag TAG]
                        [--scenes NAME,...] [--build DIR]
+                       [--domain D [--service NAME] [--transport udp] [--discovery-server HOST:PORT]]
 
 Runs build/services/exploration/tactex_explore_scene (the exploration core on the ODE
 backend, no DDS; the same estimate and pose as `tactex explore --scene`, so each run is the
@@ -16,6 +17,12 @@ and over all runs, the largest number of reconfigurations, the contacts' mean an
 distance to the true surface, the mean Chamfer distance and the mean physics CPU time per
 control period. One run of a 2500-step exploration is a sample of a chaotic process
 (docs/RESULTS.md): compare parameter sets on these means, ideally on two different standoff sets.
+
+--domain D runs the same goals on the service pool of NAME on DDS domain D instead
+(`tactex explore --scene ... --param ...` per run through tactex_pool.py: every
+instance kept busy, a goal whose instance died sent again); the backend and its
+options are then the services' own (no --sim-options, --backend), and the physics
+time per period is not reported.
 """
 import argparse
 import collections
@@ -48,7 +55,16 @@ def parse_args():
     ap.add_argument("--scenes", default="", help="scene names, comma-separated (default: all shipped)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"),
                     help="build tree whose tactex_explore_scene (and backend plugins) to run")
+    ap.add_argument("--domain", type=int, default=None, help="run on the service pool of this DDS domain")
+    ap.add_argument("--service", default="tactex", help="the pool's service name (with --domain)")
+    ap.add_argument("--transport", default="", choices=["", "auto", "udp", "localhost"])
+    ap.add_argument("--discovery-server", default="", help="HOST:PORT[;...] (with --domain)")
     a = ap.parse_args()
+    if a.domain is not None and (a.sim_options or a.backend != "sim"):
+        ap.error("--sim-options and --backend configure local runs; a pool's services have their own (drop --domain "
+                 "or them)")
+    if a.domain is None and (a.transport or a.discovery_server or a.service != "tactex"):
+        ap.error("--service, --transport and --discovery-server address a pool: give --domain")
     try:
         a.standoff_list = [float(s) for s in a.standoffs.split(",") if s]
     except ValueError:
@@ -116,17 +132,60 @@ def run_one(args, scene, standoff):
                quality["mean_distance_mm"], quality["max_distance_mm"], quality["chamfer_mm"], physics)
 
 
+def run_on_pool(args, runs):
+    """Each (scene, standoff) as a goal on the pool; the same Run figures from report.json."""
+    import tempfile
+    import tactex_pool
+    tactex = os.path.join(args.build, "apps", "tactex")
+    pool = tactex_pool.Pool(tactex, args.domain, args.service, args.transport, args.discovery_server)
+    work = tempfile.mkdtemp(prefix="tactex_sweep_")
+    goals = [("%s_%g" % (s, so), os.path.join(work, "%s_%g" % (s, so))) for s, so in runs]
+    spec = dict(zip((g[1] for g in goals), runs))
+
+    def command(key, outdir):
+        scene, standoff = spec[outdir]
+        cmd = ["--scene", scene, "--steps", str(args.steps), "--out", outdir, "--force", "--quiet",
+               "--param", "init.standoff=%g" % standoff]
+        for p in (x for x in args.params.split(",") if x):
+            cmd += ["--param", p]
+        return cmd
+
+    def done(key, outdir, rc, wall, attempts):
+        scene, standoff = spec[outdir]
+        try:
+            with open(os.path.join(outdir, "report.json")) as f:
+                rep = json.load(f)
+        except (OSError, ValueError):
+            rep = {}
+        if rc != 0 or rep.get("coverage_5mm") is None:
+            sys.stderr.write("%s standoff %g failed on the pool (rc %d)\n" % (scene, standoff, rc))
+            return Run(scene, standoff, None, None, None, None, None, None)
+        rec = rep.get("reconfigurations", {})
+        return Run(scene, standoff, rep["coverage_5mm"], rec.get("small", 0) + rec.get("large", 0),
+                   rep.get("mean_error_mm"), rep.get("max_error_mm"), rep.get("chamfer_mm"), float("nan"))
+
+    results = pool.run(goals, command, done)
+    summary = pool.summary()
+    print("pool: %s; %d goal(s) sent again after their instance died; outputs in %s" %
+          (", ".join("%s on %s: %d" % (k, v["host"], v["goals"]) for k, v in sorted(summary["instances"].items())),
+           len(summary["resent"]), work))
+    return results
+
+
 def mean(runs, field):
     return statistics.mean(getattr(r, field) for r in runs) if runs else float("nan")
 
 
 def main():
     args = parse_args()
-    if not os.access(args.tool, os.X_OK):
+    if args.domain is None and not os.access(args.tool, os.X_OK):
         sys.exit("tactex_sweep: %s not found; run ./scripts/build.sh first" % args.tool)
     runs = [(s, so) for s in args.scene_list for so in args.standoff_list]
-    with cf.ThreadPoolExecutor(args.jobs) as ex:
-        results = list(ex.map(lambda r: run_one(args, *r), runs))
+    if args.domain is not None:
+        results = run_on_pool(args, runs)
+    else:
+        with cf.ThreadPoolExecutor(args.jobs) as ex:
+            results = list(ex.map(lambda r: run_one(args, *r), runs))
     ok = [r for r in results if r.coverage is not None]
     by_scene = {}
     for r in ok:

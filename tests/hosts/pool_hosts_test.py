@@ -6,7 +6,8 @@ its own tactex-server under one service name with the multi-host profile
 
 usage: pool_hosts_test.py CASE BUILD_DIR SOURCE_DIR
   multicast         8 goals from host c: each runs exactly once, on a or b, both used;
-                    a pool goal's cloud equals the same goal's on a --local service
+                    a pool goal's cloud equals the same goal's on a --local service;
+                    tactex_sweep.py --domain runs its goals on the pool
   discovery_server  the same with multicast off on every host and a Fast DDS
                     Discovery Server (fastdds discovery) on host ds; without it
                     the client finds nothing
@@ -170,12 +171,25 @@ def same_as_local(c, pool_out):
     print("the pool's cloud equals the --local service's (%d bytes)" % len(a))
 
 
+def sweep_on_pool(c):
+    """tactex_sweep.py --domain: its runs as goals on the pool, the same summary line"""
+    rc, out = c.net.run("c", ["/usr/bin/python3", os.path.join(SRC, "scripts", "tactex_sweep.py"), "--domain",
+                              str(c.domain), "--service", "pool", "--transport", "udp", "--build", c.build,
+                              "--scenes", "sphere_r32_close,sphere_r50_close", "--standoffs", "0.057,0.063",
+                              "--steps", "300", "--tag", "pool"], 180, env=c.env)
+    m = re.search(r"pool: mean coverage ([0-9.]+) over 4 runs \(0 failed\)", out)
+    if rc != 0 or not m:
+        fail("the sweep on the pool failed (%d): %s" % (rc, out[-2000:]))
+    print("tactex_sweep.py --domain: 4 runs on the pool, mean coverage %s" % m.group(1))
+
+
 def case_multicast(build):
     c = Case("multicast", build, ["a", "b", "c"])
     with c.net:
         c.server("a", 0.02)  # 2 s per goal
         c.server("b", 0.02)
         same_as_local(c, goals_run_once_on_both(c))
+        sweep_on_pool(c)
 
 
 def case_discovery_server(build):

@@ -2,6 +2,8 @@
 // goal runners, retention, announcements (commands: exploration_service_commands.cpp).
 #include "exploration_service_impl.hpp"
 
+#include <array>
+
 namespace tactex::dds {
 
 ExplorationService::Impl::Impl(ServiceConfig config, LeveledLogFn log) : config_(std::move(config)), log_(std::move(log)),
@@ -159,17 +161,46 @@ void ExplorationService::Impl::DispatchLoop() {
       dispatch_pending_ = false;
     }
     if (stop_dispatch_) break;
+    // each part's time: a round long enough to silence the heartbeat is
+    // named in the log with the part that held it
+    std::array<double, 8> ms{};
+    auto t = Clock::now();
+    auto lap = [&](std::size_t k) {
+      const auto now = Clock::now();
+      ms[k] = std::chrono::duration<double, std::milli>(now - t).count();
+      t = now;
+    };
     TakeGoals();
+    lap(0);
     TakeCommands();
+    lap(1);
     TakeRos2();
+    lap(2);
     CancelGoalsOfLostClients();
+    lap(3);
     ReapAndStart();
+    lap(4);
     SweepRetention();
+    lap(5);
     if (Clock::now() - last_beat >= kHeartbeat) {
       Announce();
       last_beat = Clock::now();
     }
+    lap(6);
     LogDroppedSamples();
+    lap(7);
+    double total = 0.0;
+    for (double v : ms) total += v;
+    if (total > 1000.0) {
+      static const char* kParts[] = {"goals", "commands", "ros2", "lost clients", "reap/start", "retention",
+                                     "announce", "dropped samples"};
+      std::string parts;
+      for (std::size_t k = 0; k < ms.size(); ++k)
+        if (ms[k] >= 1.0) parts += std::string(parts.empty() ? "" : ", ") + kParts[k] + " " +
+                                   std::to_string(static_cast<int>(ms[k])) + " ms";
+      Warn("dispatcher round took " + std::to_string(static_cast<int>(total)) + " ms (" + parts +
+           "): clients count the service lost after 3 s without its announcement");
+    }
   }
 }
 
