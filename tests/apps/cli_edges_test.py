@@ -135,6 +135,16 @@ def main():
     r = run([tactex, *stub, "--param", "field.d_min=maybe", "--out", os.path.join(work, "badparam")])
     check(r.returncode == 2 and "field.d_min" in r.stderr and "maybe" in r.stderr and "stod" not in r.stderr,
           f"bad --param value: {r.stderr!r}")
+    # a discovery server that is not HOST:PORT, and transport options on a private --local service
+    r = run([tactex, "explore", "--discovery-server", "10.0.0.5", "--scene", "sphere_r50_close",
+             "--out", os.path.join(work, "badds")])
+    check(r.returncode == 2 and "--discovery-server entry '10.0.0.5'" in r.stderr and "[1, 65535]" in r.stderr,
+          f"bad --discovery-server: exit {r.returncode}, {r.stderr!r}")
+    r = run([tactex, *stub, "--transport", "udp", "--out", os.path.join(work, "localudp")])
+    check(r.returncode == 2 and "--local one is private" in r.stderr, f"--local --transport: {r.stderr!r}")
+    r = run([os.path.join(build, "apps", "tactex-server"), "--discovery-server", "h:99999", "--state-dir", "none"])
+    check(r.returncode != 0 and "discovery_server entry 'h:99999'" in (r.stdout + r.stderr),
+          f"tactex-server bad --discovery-server: exit {r.returncode}, {r.stdout + r.stderr!r}")
 
     # the live progress line in a 50-column terminal: every redraw fits, with a rate
     if shutil.which("script"):

@@ -243,5 +243,34 @@ TEST(ServiceConfigTest, WarmReserveIsConfigurableAndBounded) {
   }
 }
 
+// the transport keys: read, written back, and every bad value named with what it allows
+TEST(ServiceConfigTest, TransportAndDiscoveryServerAreReadAndValidated) {
+  const ServiceConfig c = ParseServiceConfig("dds_transport: udp\ndiscovery_server: 198.18.0.1:11811;host-b:11812");
+  EXPECT_EQ(c.transport.kind, "udp");
+  EXPECT_NO_THROW(c.Validate());
+  EXPECT_EQ(ParseServiceConfig(ToYaml(c)).transport.discovery_server, "198.18.0.1:11811;host-b:11812");
+  const auto servers = ParseDiscoveryServers(c.transport.discovery_server);
+  ASSERT_EQ(servers.size(), 2u);
+  EXPECT_EQ(servers[1].first, "host-b");
+  EXPECT_EQ(servers[1].second, 11812);
+  auto message = [](const std::string& yaml) {
+    try {
+      ParseServiceConfig(yaml).Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("dds_transport: tcp").find("dds_transport 'tcp' must be one of auto"), std::string::npos);
+  for (const char* bad : {"198.18.0.1", "198.18.0.1:0", "198.18.0.1:70000", ":11811", "a b:1", "h:1;"})
+    EXPECT_NE(message(std::string("discovery_server: '") + bad + "'").find("must be HOST:PORT with PORT in [1, 65535]"),
+              std::string::npos)
+        << bad;
+  // a participant refuses it too, before any DDS entity exists
+  TransportConfig t;
+  t.discovery_server = "nowhere";
+  EXPECT_THROW(Participant(230, DefaultQosProfileFile(), "bad", {}, {}, t), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tactex::dds::detail
