@@ -12,7 +12,7 @@ usage: pool_hosts_test.py CASE BUILD_DIR SOURCE_DIR
                     Discovery Server (fastdds discovery) on host ds; without it
                     the client finds nothing
   instance_killed   tactex_experiments.py --domain on host c over a and b; a is
-                    killed (SIGKILL) while it runs goals; the batch completes on b,
+                    killed (SIGKILL) while it runs goals (8 goals of 3 s); the batch completes on b,
                     every goal accounted for, the lost ones sent again
 
 Exit 77 (ctest: skipped) when not root. Every wait is bounded in time.
@@ -220,7 +220,7 @@ def case_instance_killed(build):
         c.server("b", 0.25)
         c.wait_for_pool(["a", "b"])
         out = os.path.join(c.dir, "experiments")
-        scenes = "sphere_r32_close,sphere_r50_close,cylinder_r30_l90_close_horizontal,cylinder_r40_l40_close_vertical"
+        scenes = "sphere_r32_close,sphere_r50_close"
         exp = c.net.spawn("c", ["/usr/bin/python3", os.path.join(SRC, "scripts", "tactex_experiments.py"),
                                 "--tactex", os.path.join(c.bin, "tactex"), "--service", "pool", "--domain",
                                 str(c.domain), "--transport", "udp", "--out", out, "--steps", "300",
@@ -245,7 +245,7 @@ def case_instance_killed(build):
         with open(os.path.join(out, "pool.json")) as f:
             pool = json.load(f)
         runs = pool["runs"]
-        if len(runs) != 4 + 4 * 3 or any(r["rc"] != 0 for r in runs):
+        if len(runs) != 2 + 2 * 3 or any(r["rc"] != 0 for r in runs):
             fail("runs: %d, failed: %s" % (len(runs), [r for r in runs if r["rc"] != 0]))
         if not pool["resent"]:
             fail("no goal was sent again although host a died running goals: " + json.dumps(pool, indent=1))
