@@ -4,8 +4,13 @@ the exploration service, with the potential field strategy and with the naive
 baseline, plots each run and writes results.md and results.json.
 
 usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
-                             [--no-baseline] [--presets tactex,paper,naive] [--poses K]
+                             [--shapes] [--no-baseline] [--presets tactex,paper,naive] [--poses K]
                              [--tactex PATH]
+
+--shapes also runs the shape set (models/shapes, scripts/make_shape_set.py).
+Every run's coverage over the steps and the signed distance of its contacts to the
+true surface go to quality.md / quality.json (scripts/tactex_quality.py), over the
+start poses when --poses is given.
 
 --presets: the methods to run, in order: tactex (the defaults, config/presets/tactex.yaml),
 paper (section IV as written, config/presets/paper.yaml) and naive (the baseline on the
@@ -24,6 +29,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tactex_quality  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -37,11 +45,12 @@ def run(cmd, log_path):
 
 # what each method adds to `tactex explore`
 METHODS = {"tactex": [], "paper": ["--preset", "paper"], "naive": ["--strategy", "naive"]}
+SCENE_FILES = {}  # scene name -> file, for the scenes outside the catalogue (the shape set)
 
 
 def explore(tactex, scene, outdir, steps, strategy, standoff=None):
     os.makedirs(outdir, exist_ok=True)
-    cmd = [tactex, "explore", "--local", "--scene", scene, "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
+    cmd = [tactex, "explore", "--local", "--scene", SCENE_FILES.get(scene, scene), "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
     if steps:
         cmd += ["--steps", str(steps)]
     if standoff is not None:
@@ -140,6 +149,7 @@ def main():
     ap.add_argument("--steps", type=int, default=0, help="step budget (0: the paper's 2500)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--scenes", default="", help="comma-separated subset of scene names")
+    ap.add_argument("--shapes", action="store_true", help="also run the shape set (models/shapes)")
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--presets", default="", help="methods, comma-separated: tactex, paper, naive")
     ap.add_argument("--poses", type=int, default=0, help="also run K start poses per scene (K >= 2)")
@@ -155,6 +165,9 @@ def main():
         ap.error("--tactex %s is not an executable (build first: scripts/build.sh)" % a.tactex)
     listing = subprocess.check_output([a.tactex, "scenes", "--json"]).decode()
     catalogue = {s["name"]: s for s in json.loads(listing)}
+    if a.shapes:
+        SCENE_FILES.update(tactex_quality.shape_scenes())
+        catalogue.update({n: {"name": n} for n in SCENE_FILES})
     scenes = [s for s in a.scenes.split(",") if s] or list(catalogue)
     unknown = [s for s in scenes if s not in catalogue]
     if unknown:
@@ -187,6 +200,8 @@ def main():
         print(write_poses(a.out, pose_runs, jobs, a.poses))
         print("start-pose statistics written to %s/poses.md and poses.json" % a.out)
         ok = ok and all(r["rc"] == 0 for r in pose_runs)
+    print(tactex_quality.write_quality(a.out, pose_runs if a.poses else results, SCENE_FILES))
+    print("coverage over steps and contact distances written to %s/quality.md and quality.json" % a.out)
     return 0 if ok else 1
 
 
