@@ -16,6 +16,7 @@
 #include "tactex/exploration/source_model.hpp"
 #include "tactex/exploration/naive_strategy.hpp"
 #include "tactex/exploration/object_estimate.hpp"
+#include "tactex/hal/analytic_ground_truth.hpp"
 #include "tactex/hal/hardware_handle.hpp"
 
 namespace tactex::exploration {
@@ -290,22 +291,28 @@ namespace {
 // The paper's reference sphere, cylinders and telephone receiver in the ODE
 // simulation (the poses of scenes sphere_r50_close,
 // cylinder_r30_l90_close_horizontal, cylinder_r30_l160_close_horizontal and
-// receiver_close_horizontal), 2500 steps with the default parameters, five
-// start poses, run by RunExploration as the service runs a goal. Each floor is
-// set below the mean this test's own runs reach (0.948, 0.924, 0.856 and
-// 0.913; the scenes through the service differ, docs/RESULTS.md: the pose's
-// float rounding differs, and one run is a sample of a chaotic process), by
-// about the standard deviation of a five-pose mean (0.03-0.05).
+// receiver_close_horizontal) and the shape set's torus (models/shapes/shape_torus.yaml),
+// 2500 steps with the default parameters, five start poses, run by
+// RunExploration as the service runs a goal. Each coverage floor is set below
+// the mean this test's own runs reach (docs/RESULTS.md, "Quality floor in CI";
+// the scenes through the service differ: the pose's float rounding differs,
+// and one run is a sample of a chaotic process), by about the standard
+// deviation of a five-pose mean (0.03-0.05). The sphere's coverage after 1000
+// steps (mean 0.565 here) has its own floor; the distance ceiling is the largest
+// contact distance to the true surface any of the five runs may have (reached:
+// sphere 15.9 mm, receiver 14.5 mm; the fingers sink into the object, RESULTS.md).
 struct FloorCase {
   const char* name;
   hal::ObjectSpec object;
   double coverage_floor;
-  int max_reconfigurations;  // the paper's N_r for the scene
+  int max_reconfigurations;  // the paper's N_r for the scene (the torus: the long cylinder's)
+  double coverage_1000_floor = 0.0;   // mean coverage of the contacts of steps <= 1000; 0 = not checked
+  double max_distance_ceiling = 0.0;  // [m] over the five runs; 0 = not checked
 };
 void PrintTo(const FloorCase& c, std::ostream* os) { *os << c.name; }
 
 FloorCase Sphere() {
-  FloorCase c{"sphere_r50_close", {}, 0.92, 12};
+  FloorCase c{"sphere_r50_close", {}, 0.92, 12, 0.52, 0.017};
   c.object.kind = hal::ObjectSpec::Kind::kSphere;
   c.object.radius = 0.05;
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -313,7 +320,7 @@ FloorCase Sphere() {
 }
 
 FloorCase Receiver() {
-  FloorCase c{"receiver_close_horizontal", {}, 0.88, 19};
+  FloorCase c{"receiver_close_horizontal", {}, 0.88, 19, 0.0, 0.016};
   c.object.kind = hal::ObjectSpec::Kind::kMesh;
   c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/telephone_receiver.obj";
   c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
@@ -331,8 +338,26 @@ FloorCase HorizontalCylinder(const char* name, double length, double floor, int 
   c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return c;
 }
+// the shape set's torus (R 4 cm, tube 1.4 cm), ring upright across the hand, as its scene places it
+FloorCase Torus() {
+  FloorCase c{"shape_torus", {}, 0.85, 25};
+  c.object.kind = hal::ObjectSpec::Kind::kMesh;
+  c.object.mesh_path = std::string(TACTEX_SOURCE_DIR) + "/models/objects/shapes/torus.obj";
+  c.object.X_WO.translation() = Eigen::Vector3d(0.38, 0.0, 0.27);
+  c.object.X_WO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return c;
+}
+
 FloorCase Cylinder() { return HorizontalCylinder("cylinder_r30_l90_close_horizontal", 0.09, 0.89, 13); }
 FloorCase LongCylinder() { return HorizontalCylinder("cylinder_r30_l160_close_horizontal", 0.16, 0.81, 25); }
+
+// coverage of the contacts made up to `step` (an analytic object's exact surface)
+double CoverageUpTo(const std::vector<ContactPoint>& cloud, int step, const hal::ObjectSpec& object) {
+  std::vector<Eigen::Vector3d> early;
+  for (const auto& c : cloud)
+    if (c.step <= step) early.push_back(c.p_W);
+  return EvaluateCloud(early, hal::AnalyticGroundTruth(object)).coverage;
+}
 
 class SimExploration : public ::testing::TestWithParam<FloorCase> {};
 
@@ -343,7 +368,7 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   const FloorCase& c = GetParam();
   // one run is a sample of a chaotic process (coverage 0.36-0.72 for 4 mm of
   // start pose): the floor is on the mean over five start poses
-  double sum = 0.0;
+  double sum = 0.0, sum_1000 = 0.0, max_distance = 0.0;
   const double standoffs[] = {0.054, 0.057, 0.060, 0.063, 0.066};
   for (double standoff : standoffs) {
     RunSpec spec;
@@ -357,8 +382,13 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
     ASSERT_TRUE(rep.ok()) << RunStageName(rep.stage) << ": " << rep.status.ToString() << rep.thrown;
     ASSERT_TRUE(rep.quality.has_value()) << "the sim has a ground truth";
     const CloudQuality& q = *rep.quality;
-    std::printf("%s standoff %.3f: coverage %.3f\n", c.name, standoff, q.coverage);
+    double at_1000 = 0.0;
+    if (c.coverage_1000_floor > 0) at_1000 = CoverageUpTo(rep.result.cloud, 1000, c.object);
+    std::printf("%s standoff %.3f: coverage %.3f, at step 1000 %.3f, largest distance %.2f mm\n", c.name, standoff,
+                q.coverage, at_1000, 1e3 * q.max_distance);
     sum += q.coverage;
+    sum_1000 += at_1000;
+    max_distance = std::max(max_distance, q.max_distance);
     EXPECT_EQ(rep.result.steps, 2500);  // the full budget, P_a does not end it
     EXPECT_LT(q.mean_distance, 0.002);
     EXPECT_LE(rep.result.reconfigurations_small + rep.result.reconfigurations_large, c.max_reconfigurations);
@@ -366,9 +396,15 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   const double mean = sum / std::size(standoffs);
   RecordProperty("mean_coverage", std::to_string(mean));
   EXPECT_GE(mean, c.coverage_floor) << c.name;
+  if (c.coverage_1000_floor > 0) {
+    EXPECT_GE(sum_1000 / std::size(standoffs), c.coverage_1000_floor) << c.name;
+  }
+  if (c.max_distance_ceiling > 0) {
+    EXPECT_LE(max_distance, c.max_distance_ceiling) << c.name;
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), LongCylinder(), Receiver()),
+INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), LongCylinder(), Receiver(), Torus()),
                          [](const ::testing::TestParamInfo<FloorCase>& i) {
                            return std::string(i.param.name);
                          });
