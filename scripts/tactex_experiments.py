@@ -200,7 +200,7 @@ def main():
         print(write_poses(a.out, pose_runs, jobs, a.poses))
         print("start-pose statistics written to %s/poses.md and poses.json" % a.out)
         ok = ok and all(r["rc"] == 0 for r in pose_runs)
-    print(tactex_quality.write_quality(a.out, pose_runs if a.poses else results, SCENE_FILES))
+    print(tactex_quality.write_quality(a.out, pose_runs if a.poses else results, SCENE_FILES, a.jobs))
     print("coverage over steps and contact distances written to %s/quality.md and quality.json" % a.out)
     return 0 if ok else 1
 

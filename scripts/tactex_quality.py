@@ -5,6 +5,9 @@ Evaluation only (like report.json's coverage_5mm): nothing here feeds the
 controller. Used by tactex_experiments.py; alone:
 
   tactex_quality.py RUN_DIR [RUN_DIR ...]   one line of figures per run folder
+  tactex_quality.py --experiments OUT [--jobs J]
+                                           quality.md / quality.json of a tactex_experiments.py
+                                           output folder, from its runs (the start-pose runs if any)
 
 Coverage at step s = fraction of 20 000 area-uniform surface samples within
 5 mm of a contact whose `step` field (cloud.pcd) is <= s. Signed distance of a
@@ -24,7 +27,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from tactex_truth import Truth  # noqa: E402
+from tactex_truth import Truth, closest_on_triangles  # noqa: E402
 
 COVER_RADIUS = 0.005      # [m], report.json's coverage_5mm
 COVER_SAMPLES = 20000     # report.json's sample count
@@ -55,33 +58,48 @@ def winding(points, v, f, chunk=256):
     return out
 
 
+def mesh_distance(truth, p_O):
+    """Unsigned distance [m] of each point (N x 3, object frame) to the mesh's triangles. A point's
+    distance is at most that to the nearest triangle centroid (a surface point), so only the
+    triangles whose centroid lies within that plus the largest centroid-to-vertex reach are tested."""
+    from scipy.spatial import cKDTree
+    tris = truth.tris
+    cen = tris.mean(axis=1)
+    reach = np.linalg.norm(tris - cen[:, None], axis=2).max()
+    tree = cKDTree(cen)
+    bound, _ = tree.query(p_O)
+    out = np.empty(len(p_O))
+    for i, (q, b) in enumerate(zip(p_O, bound)):
+        near = tree.query_ball_point(q, b + reach)
+        out[i] = np.linalg.norm(closest_on_triangles(q[None, None, :], tris[near])[0] - q, axis=1).min()
+    return out
+
+
 def signed_distance(truth, pts):
-    """Signed distance [m] of each contact (N x 3, world) to the true surface, outside > 0."""
-    d = truth.distance(pts)
+    """Signed distance [m] of each contact (N x 3, world) to the true surface, outside > 0. For a
+    mesh the sign is taken only where it can matter (more than 0.1 mm off the surface)."""
     if truth.signed or not len(pts):
-        return d
+        return truth.distance(pts)
+    p_O = truth.to_local(pts)
+    d = mesh_distance(truth, p_O)
+    off = d > 1e-4
     tris = truth.tris
     v, f = tris.reshape(-1, 3), np.arange(3 * len(tris)).reshape(-1, 3)
-    w = winding(truth.to_local(pts), v, f)
-    return np.where(np.abs(w) > 0.5, -d, d)
+    inside = np.zeros(len(d), bool)
+    inside[off] = np.abs(winding(p_O[off], v, f)) > 0.5
+    return np.where(inside, -d, d)
 
 
 def first_covered(samples, pts, steps, radius=COVER_RADIUS):
     """For each surface sample, the first step at which a contact lies within radius (inf: never)."""
+    from scipy.spatial import cKDTree
     out = np.full(len(samples), np.inf)
     if not len(pts):
         return out
-    order = np.argsort(steps, kind="stable")
-    pts, steps = pts[order], steps[order]
-    chunk = max(1, 2 * 10 ** 7 // len(pts))
-    p2 = (pts ** 2).sum(1)
-    for s in range(0, len(samples), chunk):
-        q = samples[s:s + chunk]
-        d2 = (q ** 2).sum(1)[:, None] - 2 * q @ pts.T + p2[None, :]
-        near = d2 <= radius ** 2
-        hit = near.any(axis=1)
-        # the contacts are sorted by step: the first near one is the earliest
-        out[s:s + chunk] = np.where(hit, steps[np.argmax(near, axis=1)], np.inf)
+    near = cKDTree(pts).query_ball_point(samples, radius)
+    for i, idx in enumerate(near):
+        if idx:
+            out[i] = steps[idx].min()
     return out
 
 
@@ -141,11 +159,23 @@ def _median(v):
     return v[len(v) // 2] if len(v) % 2 else (0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2]) if v else None)
 
 
+def _median_steps(v):
+    """Median of step counts where None is never (counts as infinitely late); None if that is the median."""
+    v = sorted(math.inf if x is None else x for x in v)
+    if not v:
+        return None
+    m = v[(len(v) - 1) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+    return None if math.isinf(m) else m
+
+
+ORDER = {"tactex": 0, "paper": 1, "naive": 2}  # the methods' order in the tables
+
+
 def summarise(runs):
     """Per (scene, strategy): medians of coverage at STEPS, mean / min of the final coverage,
     median steps to 90 %, and the distance figures over all contacts of all its runs."""
     rows = []
-    for (scene, strategy), qs in runs.items():
+    for (scene, strategy), qs in sorted(runs.items(), key=lambda kv: (ORDER.get(kv[0][1], 9), kv[0][1], kv[0][0])):
         qs = [q for q in qs if q]
         if not qs:
             continue
@@ -154,7 +184,7 @@ def summarise(runs):
         row = {"scene": scene, "strategy": strategy, "runs": len(qs),
                "coverage_median_at": {s: _median([q["coverage_at"][s] for q in qs]) for s in STEPS},
                "coverage_mean": sum(end) / len(end), "coverage_min": min(end),
-               "steps_to_90_median": _median(t90) if sum(t is not None for t in t90) * 2 > len(t90) else None,
+               "steps_to_90_median": _median_steps(t90),
                "reached_90": sum(t is not None for t in t90)}
         with_d = [q for q in qs if "mean_mm" in q]
         if with_d:
@@ -198,13 +228,17 @@ def table(rows):
     return "\n".join(lines)
 
 
-def write_quality(out, results, shapes=()):
-    """quality.md / quality.json for the runs (tactex_experiments' result dicts with "dir"), the
-    shipped scenes and the shape set in separate tables; returns the markdown."""
+def write_quality(out, results, shapes=(), jobs=1):
+    """quality.md / quality.json for the runs (tactex_experiments' result dicts with "scene",
+    "strategy", "rc" and "dir"), the shipped scenes and the shape set in separate tables, with
+    `jobs` processes; returns the markdown."""
+    import concurrent.futures as cf
+    ok = [r for r in results if r["rc"] == 0]
+    with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
+        found = dict(zip([r["dir"] for r in ok], pool.map(quality, [r["dir"] for r in ok])))
     runs = {}
     for r in results:
-        q = quality(r["dir"]) if r["rc"] == 0 else None
-        runs.setdefault((r["scene"], r["strategy"]), []).append(q)
+        runs.setdefault((r["scene"], r["strategy"]), []).append(found.get(r["dir"]))
     rows = summarise(runs)
     with open(os.path.join(out, "quality.json"), "w") as f:
         json.dump({"steps": STEPS, "clean_mm": CLEAN_MM, "rows": rows,
@@ -219,10 +253,39 @@ def write_quality(out, results, shapes=()):
     return text
 
 
+def experiment_runs(out):
+    """The start-pose runs of a tactex_experiments.py output folder (OUT/poses/STRATEGY/SCENE_STANDOFF),
+    or its default-pose runs (OUT/STRATEGY/SCENE) when it has none."""
+    runs = []
+    for rep in sorted(glob.glob(os.path.join(out, "poses", "*", "*", "report.json"))):
+        d = os.path.dirname(rep)
+        runs.append({"scene": os.path.basename(d).rsplit("_", 1)[0], "strategy": os.path.basename(os.path.dirname(d)),
+                     "rc": 0, "dir": d})
+    if not runs:
+        for rep in sorted(glob.glob(os.path.join(out, "*", "*", "report.json"))):
+            d = os.path.dirname(rep)
+            runs.append({"scene": os.path.basename(d), "strategy": os.path.basename(os.path.dirname(d)), "rc": 0, "dir": d})
+    return runs
+
+
 def main(argv):
     if len(argv) < 2:
         sys.stderr.write(__doc__)
         return 2
+    if argv[1] == "--experiments":
+        if len(argv) not in (3, 5) or (len(argv) == 5 and argv[3] != "--jobs"):
+            sys.stderr.write(__doc__)
+            return 2
+        jobs = int(argv[4]) if len(argv) == 5 else 1
+        if not 1 <= jobs <= 64:
+            sys.stderr.write("tactex_quality: --jobs must be in [1, 64]\n")
+            return 2
+        runs = experiment_runs(argv[2])
+        if not runs:
+            sys.stderr.write("tactex_quality: %s holds no runs (report.json)\n" % argv[2])
+            return 1
+        print(write_quality(argv[2], runs, {r["scene"] for r in runs if r["scene"].startswith("shape_")}, jobs))
+        return 0
     for d in argv[1:]:
         q = quality(d)
         if q is None:
