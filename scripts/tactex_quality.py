@@ -10,7 +10,8 @@ controller. Used by tactex_experiments.py; alone:
                                            output folder, from its runs (the start-pose runs if any)
 
 Coverage at step s = fraction of 20 000 area-uniform surface samples within
-5 mm of a contact whose `step` field (cloud.pcd) is <= s. Signed distance of a
+5 mm of a contact whose `step` field (cloud.pcd) is <= s (a run that ended
+before s: its final coverage). Signed distance of a
 contact [mm]: > 0 outside the object, < 0 inside; exact for the primitives, and
 for a mesh its unsigned distance to the triangles with the sign of the
 generalised winding number (inside where it is > 0.5; the meshes are closed up

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """CI-sized end-to-end run of the experiments command: one scene, a small step
 budget, the three methods (tactex preset, paper preset, naive); every output
-file exists and parses, figures are PNGs."""
+file exists and parses, figures are PNGs, the coverage-over-steps and
+distance tables agree with the runs' reports."""
 import json
 import os
 import subprocess
@@ -35,4 +36,15 @@ for strategy in ("tactex", "paper", "naive"):
             head = png.read(8)
         assert head == b"\x89PNG\r\n\x1a\n", f
         assert os.path.getsize(os.path.join(d, f)) > 5000, f
+# coverage over the steps and the contacts' signed distances (scripts/tactex_quality.py)
+quality = json.load(open(os.path.join(out, "quality.json")))
+by = {r["strategy"]: r for r in quality["rows"]}
+assert "sphere_r50_close" in open(os.path.join(out, "quality.md")).read()
+for strategy in ("tactex", "naive"):
+    row, report = by[strategy], json.load(open(os.path.join(out, strategy, "sphere_r50_close", "report.json")))
+    at = [row["coverage_median_at"][str(s)] for s in quality["steps"]]
+    assert at == sorted(at), at  # coverage never falls as steps go on
+    assert abs(at[-1] - report["coverage_5mm"]) < 0.03, (at, report["coverage_5mm"])  # the run ended at 150
+    assert abs(row["mean_mm"] - report["mean_error_mm"]) < 0.01, (row, report["mean_error_mm"])
+    assert row["max_outside_mm"] >= 0 and row["max_inside_mm"] >= 0, row
 print("experiments smoke test ok:", out)
