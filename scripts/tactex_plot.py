@@ -341,20 +341,6 @@ def plot_cloud_pads(run):
     run.save(fig, "cloud_pads.png")
 
 
-def first_covered(samples, pts, steps, radius=COVER_RADIUS):
-    """For each surface sample, the first step at which a contact lies within radius (inf: never)."""
-    out = np.full(len(samples), np.inf)
-    if not len(pts):
-        return out
-    chunk = max(1, 2 * 10 ** 7 // len(pts))
-    p2 = (pts ** 2).sum(1)
-    for s in range(0, len(samples), chunk):
-        q = samples[s:s + chunk]
-        d2 = (q ** 2).sum(1)[:, None] - 2 * q @ pts.T + p2[None, :]
-        out[s:s + chunk] = np.where(d2 <= radius ** 2, steps[None, :], np.inf).min(axis=1)
-    return out
-
-
 def coverage_curve(run, count=50):
     """(step, coverage) at about count steps up to the last: fraction of the surface within 5 mm."""
     last = int(run.steps[-1]) if run.steps is not None and len(run.steps) else 0
@@ -363,7 +349,8 @@ def coverage_curve(run, count=50):
     if steps is None:  # an older cloud without steps: the contact counts of progress.csv
         steps = np.searchsorted(column(run.prog, "contacts"), np.arange(len(run.pts)) + 1).astype(float)
         steps = run.steps[np.minimum(steps.astype(int), len(run.steps) - 1)]
-    first = first_covered(run.truth.sample(COVER_SAMPLES), run.pts, steps)
+    from tactex_quality import first_covered  # imports this module: not at the top
+    first = first_covered(run.truth.sample(COVER_SAMPLES), run.pts, steps, COVER_RADIUS)
     return at, np.array([(first <= s).mean() for s in at]), np.array([(steps <= s).sum() for s in at])
 
 
