@@ -217,7 +217,7 @@ def table(rows):
     head = ("| scene | strategy | runs | cov. median at 250 / 500 / 1000 / 1500 / 2500 steps [%] | "
             "steps to 90 % (median; runs reaching) | final mean / min [%] | outside max mm | inside max mm | "
             "p99.9 \\|d\\| mm (worst run) | mean \\|d\\| mm | contacts > 2 mm |")
-    lines = [head, "|" + "---|" * 10]
+    lines = [head, "|" + "---|" * 11]
     for r in rows:
         cov = " / ".join(_pct(r["coverage_median_at"][s]) for s in STEPS)
         t90 = r["steps_to_90_median"]
