@@ -404,7 +404,11 @@ TEST_P(SimExploration, ReachesTheMeasuredCoverageFloor) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), LongCylinder(), Receiver(), Torus()),
+INSTANTIATE_TEST_SUITE_P(PaperObjects, SimExploration, ::testing::Values(Sphere(), Cylinder(), LongCylinder(), Receiver()),
+                         [](const ::testing::TestParamInfo<FloorCase>& i) {
+                           return std::string(i.param.name);
+                         });
+INSTANTIATE_TEST_SUITE_P(ShapeSet, SimExploration, ::testing::Values(Torus()),
                          [](const ::testing::TestParamInfo<FloorCase>& i) {
                            return std::string(i.param.name);
                          });
