@@ -256,17 +256,17 @@ def write_quality(out, results, shapes=(), jobs=1):
 
 def experiment_runs(out):
     """The start-pose runs of a tactex_experiments.py output folder (OUT/poses/STRATEGY/SCENE_STANDOFF),
-    or its default-pose runs (OUT/STRATEGY/SCENE) when it has none."""
-    runs = []
-    for rep in sorted(glob.glob(os.path.join(out, "poses", "*", "*", "report.json"))):
+    or its default-pose runs (OUT/STRATEGY/SCENE) when it has none; a run that did not succeed is
+    left out of the figures, as tactex_experiments.py leaves it out."""
+    def run(rep, scene):
         d = os.path.dirname(rep)
-        runs.append({"scene": os.path.basename(d).rsplit("_", 1)[0], "strategy": os.path.basename(os.path.dirname(d)),
-                     "rc": 0, "dir": d})
-    if not runs:
-        for rep in sorted(glob.glob(os.path.join(out, "*", "*", "report.json"))):
-            d = os.path.dirname(rep)
-            runs.append({"scene": os.path.basename(d), "strategy": os.path.basename(os.path.dirname(d)), "rc": 0, "dir": d})
-    return runs
+        with open(rep) as f:
+            ok = json.load(f).get("final_state") == "SUCCEEDED"  # as tactex explore's exit status
+        return {"scene": scene(d), "strategy": os.path.basename(os.path.dirname(d)), "rc": 0 if ok else 1, "dir": d}
+
+    runs = [run(rep, lambda d: os.path.basename(d).rsplit("_", 1)[0])
+            for rep in sorted(glob.glob(os.path.join(out, "poses", "*", "*", "report.json")))]
+    return runs or [run(rep, os.path.basename) for rep in sorted(glob.glob(os.path.join(out, "*", "*", "report.json")))]
 
 
 def main(argv):
