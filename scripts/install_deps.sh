@@ -14,7 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev strace
   cyclonedds-dev cyclonedds-tools python3-rosidl python3-empy python3-lark
   libassimp-dev libspdlog-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-scipy
 )
 
 missing=()
