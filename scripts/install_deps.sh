@@ -15,7 +15,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools python3-rosidl python3-empy python3-lark
   libassimp-dev libspdlog-dev
   fastdds-tools iproute2 util-linux
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-scipy
 )
 
 missing=()

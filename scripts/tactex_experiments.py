@@ -4,9 +4,14 @@ the exploration service, with the potential field strategy and with the naive
 baseline, plots each run and writes results.md and results.json.
 
 usage: tactex_experiments.py [--out DIR] [--steps N] [--jobs J] [--scenes a,b]
-                             [--no-baseline] [--presets tactex,paper,naive] [--poses K]
+                             [--shapes] [--no-baseline] [--presets tactex,paper,naive] [--poses K]
                              [--tactex PATH] [--domain D [--service NAME] [--transport udp]
                              [--discovery-server HOST:PORT]]
+
+--shapes also runs the shape set (models/shapes, scripts/make_shape_set.py).
+Every run's coverage over the steps and the signed distance of its contacts to the
+true surface go to quality.md / quality.json (scripts/tactex_quality.py), over the
+start poses when --poses is given.
 
 --presets: the methods to run, in order: tactex (the defaults, config/presets/tactex.yaml),
 paper (section IV as written, config/presets/paper.yaml) and naive (the baseline on the
@@ -31,7 +36,9 @@ import subprocess
 import sys
 import time
 
-import tactex_pool
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tactex_pool  # noqa: E402
+import tactex_quality  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -46,11 +53,12 @@ def run(cmd, log_path):
 
 # what each method adds to `tactex explore`
 METHODS = {"tactex": [], "paper": ["--preset", "paper"], "naive": ["--strategy", "naive"]}
+SCENE_FILES = {}  # scene name -> file, for the scenes outside the catalogue (the shape set)
 
 
 def explore_args(scene, outdir, steps, strategy, standoff=None):
     """`tactex explore` arguments of one run (after the service's: --local or the pool's)."""
-    cmd = ["--scene", scene, "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
+    cmd = ["--scene", SCENE_FILES.get(scene, scene), "--out", outdir, "--force", "--quiet"] + METHODS[strategy]
     if steps:
         cmd += ["--steps", str(steps)]
     if standoff is not None:
@@ -204,6 +212,7 @@ def main():
     ap.add_argument("--steps", type=int, default=0, help="step budget (0: the paper's 2500)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--scenes", default="", help="comma-separated subset of scene names")
+    ap.add_argument("--shapes", action="store_true", help="also run the shape set (models/shapes)")
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--presets", default="", help="methods, comma-separated: tactex, paper, naive")
     ap.add_argument("--poses", type=int, default=0, help="also run K start poses per scene (K >= 2)")
@@ -227,6 +236,9 @@ def main():
         ap.error("--tactex %s is not an executable (build first: scripts/build.sh)" % a.tactex)
     listing = subprocess.check_output([a.tactex, "scenes", "--json"]).decode()
     catalogue = {s["name"]: s for s in json.loads(listing)}
+    if a.shapes:
+        SCENE_FILES.update(tactex_quality.shape_scenes())
+        catalogue.update({n: {"name": n} for n in SCENE_FILES})
     scenes = [s for s in a.scenes.split(",") if s] or list(catalogue)
     unknown = [s for s in scenes if s not in catalogue]
     if unknown:
@@ -255,9 +267,10 @@ def main():
         print(write_poses(a.out, pose_runs, jobs, a.poses))
         print("start-pose statistics written to %s/poses.md and poses.json" % a.out)
         ok = ok and all(r["rc"] == 0 for r in pose_runs)
-        results = results + pose_runs
+    print(tactex_quality.write_quality(a.out, pose_runs if a.poses else results, SCENE_FILES, a.jobs))
+    print("coverage over steps and contact distances written to %s/quality.md and quality.json" % a.out)
     if pool is not None:
-        write_pool(a.out, pool, results, time.time() - t0)
+        write_pool(a.out, pool, results + (pose_runs if a.poses else []), time.time() - t0)
     return 0 if ok else 1
 
 
