@@ -70,6 +70,7 @@ install(PROGRAMS
   scripts/tactex_cylinder_regions.py scripts/tactex_experiments.py scripts/tactex_plot.py scripts/tactex_truth.py
   scripts/tactex_sweep.py
   scripts/tactex_pool.py scripts/tactex_netns.py scripts/tactex_pool_bench.py
+  scripts/tactex_quality.py scripts/make_shape_set.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/tactex/scripts)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
