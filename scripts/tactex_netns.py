@@ -48,6 +48,11 @@ def remove_stale():
     for line in listing.splitlines():
         m = re.match(r"(tx(\d+)-\S+)", line)
         if m and not _alive(int(m.group(2))):
+            for pid in _ip("netns", "pids", m.group(1), check=False).stdout.split():
+                try:  # a process its creator left running there (each in a session of its own)
+                    os.kill(int(pid), signal.SIGKILL)
+                except (ProcessLookupError, ValueError):
+                    pass
             _ip("netns", "del", m.group(1), check=False)
     if os.path.isdir(CGROUP_CPU):
         for name in os.listdir(CGROUP_CPU):
@@ -101,9 +106,8 @@ class VirtualNet:
             ns, host_if, sw_if = self.ns(h), "%sh%d" % (self.tag, i), "%ss%d" % (self.tag, i)
             _ip("netns", "add", ns)
             _ip("-n", ns, "link", "set", "lo", "up")
-            _ip("link", "add", host_if, "type", "veth", "peer", "name", sw_if)
-            _ip("link", "set", host_if, "netns", ns)
-            _ip("link", "set", sw_if, "netns", self.switch)
+            # both ends created in their namespaces at once: nothing is left in this machine's own
+            _ip("link", "add", host_if, "netns", ns, "type", "veth", "peer", "name", sw_if, "netns", self.switch)
             _ip("-n", self.switch, "link", "set", sw_if, "master", "br0", "up")
             _ip("-n", ns, "link", "set", host_if, "name", "eth0")
             _ip("-n", ns, "addr", "add", self.address(h) + "/24", "dev", "eth0")
@@ -120,13 +124,16 @@ class VirtualNet:
         if cpu is not None:
             if not 0.01 <= cpu <= os.cpu_count():
                 raise ValueError("cpu share must be in [0.01, %d] cores" % os.cpu_count())
+            if not os.path.isfile(os.path.join(CGROUP_CPU, "cpu.cfs_quota_us")):
+                raise RuntimeError("a CPU share needs the cgroup v1 cpu controller at %s (cpu.cfs_quota_us)" %
+                                   CGROUP_CPU)
             cg = os.path.join(CGROUP_CPU, "tactex-%s-%d" % (self.ns(host), len(self.cgroups)))
+            self.cgroups.append(cg)
             os.makedirs(cg, exist_ok=True)
             with open(os.path.join(cg, "cpu.cfs_period_us"), "w") as f:
                 f.write("100000")
             with open(os.path.join(cg, "cpu.cfs_quota_us"), "w") as f:
                 f.write(str(int(cpu * 100000)))
-            self.cgroups.append(cg)
 
         def enter():
             os.setsid()

@@ -5,16 +5,21 @@ Each goal is one `tactex explore --instance ID` process, sent to the instance
 with the most free slots (its max_concurrent_goals plus one queued goal, so an
 instance starts its next goal while the client of the one after connects).
 The instances come from `tactex list --json`, looked up again every few
-seconds, so instances that join are used. A goal whose instance died (ABORTED
-service_lost, or the instance gone before the goal was sent) is sent again to
-another instance, and its attempts are recorded; every other end (SUCCEEDED,
-ABORTED by its own backend, CANCELED, REJECTED for a bad goal) is the goal's
-result and never sent again, so each goal runs to an end exactly once.
+seconds, so instances that join are used. A goal whose instance died or stopped
+under it (ABORTED service_lost, shutdown or service_restart, or the instance gone
+before the goal was sent) is sent again to another instance, after a cancel of
+the first attempt (an instance that was only silent must not run it on: with the
+services' default client_lost_policy cancel it would not anyway); a goal REJECTED
+queue_full (other users filled the instance) is sent again later. Every attempt
+is recorded. Every other end (SUCCEEDED, ABORTED by its own backend, CANCELED,
+REJECTED for a bad goal) is the goal's result and never sent again, so each goal
+runs to its own end once.
 
 Used by tactex_experiments.py --domain and tactex_sweep.py --domain.
 """
 import json
 import os
+import re
 import subprocess
 import threading
 import time
@@ -69,6 +74,16 @@ class Pool:
             self.lock.notify_all()
         return seen
 
+    def _cancel(self, explore_log):
+        """Best effort: cancel the goal a lost attempt sent (its id and token from the explore log)."""
+        m = re.search(r"goal (\S+) sent to .* cancel token ([0-9a-f]{32})", explore_log)
+        if m:
+            try:
+                subprocess.run([self.tactex, "cancel", m.group(1), "--token", m.group(2)] + self.common,
+                               capture_output=True, timeout=20)
+            except subprocess.SubprocessError:
+                pass
+
     def _pick(self):
         live = [(k, v) for k, v in self.instances.items() if not v["dead"] and v["capacity"] > v["inflight"]]
         if not live:
@@ -100,17 +115,23 @@ class Pool:
         threads = []
 
         def one(idx, instance):
+            slot = [True]  # the instance's slot, given back exactly once
             try:
-                attempt(idx, instance)
+                attempt(idx, instance, slot)
             except Exception as e:  # a record for every goal, or the batch would wait for it forever
                 self.log("pool: %s failed in the pool's own code: %r" % (goals[idx][0], e))
                 with self.lock:
                     if records[idx] is None and idx not in pending:
                         records[idx] = {"goal": str(goals[idx][0]), "rc": -1, "error": repr(e),
                                         "attempts": attempts[idx]}
+            finally:
+                with self.lock:
+                    if slot[0]:
+                        self.instances[instance]["inflight"] -= 1
+                        slot[0] = False
                     self.lock.notify_all()
 
-        def attempt(idx, instance):
+        def attempt(idx, instance, slot):
             key, outdir = goals[idx]
             os.makedirs(outdir, exist_ok=True)
             log_path = outdir + ".explore.log"
@@ -123,29 +144,36 @@ class Pool:
             wall = time.time() - start
             with open(log_path) as f:
                 text = f.read()
-            lost = False
-            report = os.path.join(outdir, "report.json")
-            if rc == 3 and os.path.exists(report):
-                with open(report) as f:
-                    lost = json.load(f).get("reason") == "service_lost"
-            if rc == 2 and ("no instance '%s'" % instance) in text:
+            reason = None
+            try:
+                with open(os.path.join(outdir, "report.json")) as f:
+                    reason = json.load(f).get("reason")
+            except (OSError, ValueError):
+                pass
+            # the instance died or stopped under the goal: it never ran to its own end there
+            lost = rc == 3 and reason in ("service_lost", "shutdown", "service_restart")
+            if rc == 2 and ("no instance '%s'" % instance in text or "no service '" in text):
                 lost = True  # gone between the listing and the send: nothing ran
+            busy = rc == 2 and "queue_full" in text  # other users filled it: nothing ran
+            if reason == "service_lost":
+                self._cancel(text)  # it may only have been silent: never let it run on beside the resend
             with self.lock:
                 inst = self.instances[instance]
                 inst["inflight"] -= 1
-                attempts[idx].append({"instance": instance, "host": inst["host"], "rc": rc,
-                                      "instance_lost": lost, "wall_s": round(wall, 2)})
-                if lost:
-                    inst["dead"] = True
-                    inst["lost_at"] = time.time()
-                    inst["lost"] += 1
-                    self.resent.append((key, instance, inst["host"]))
-                    if len(attempts[idx]) < MAX_ATTEMPTS:
-                        self.log("pool: %s lost with instance %s (host %s); sending it again" %
-                                 (key, instance, inst["host"]))
-                        pending.insert(0, idx)
-                        self.lock.notify_all()
-                        return
+                slot[0] = False
+                attempts[idx].append({"instance": instance, "host": inst["host"], "rc": rc, "reason": reason,
+                                      "instance_lost": lost, "queue_full": busy, "wall_s": round(wall, 2)})
+                if (lost or busy) and len(attempts[idx]) < MAX_ATTEMPTS:
+                    if lost:
+                        inst["dead"] = True
+                        inst["lost_at"] = time.time()
+                        inst["lost"] += 1
+                        self.resent.append((key, instance, inst["host"]))
+                    self.log("pool: %s %s instance %s (host %s); sending it again" %
+                             (key, "lost with" if lost else "refused (queue full) by", instance, inst["host"]))
+                    pending.insert(0 if lost else len(pending), idx)
+                    self.lock.notify_all()
+                    return
                 inst["ran"] += 1
             os.replace(log_path, os.path.join(outdir, "explore.log"))
             records[idx] = finish(key, outdir, rc, wall, attempts[idx])

@@ -55,9 +55,9 @@ def batch(a):
     t0 = time.time()
     records = pool.run([(g[0], g[1]) for g in goals], command, done)
     wall = time.time() - t0
-    print(json.dumps({"goals": len(records), "succeeded": sum(r["state"] == "SUCCEEDED" for r in records),
-                      "wall_s": wall, "per_host": {h: sum(r["host"] == h for r in records)
-                                                   for h in sorted({r["host"] for r in records})}}))
+    hosts = [r.get("host", "?") for r in records]  # "?": a goal the pool's own code failed
+    print(json.dumps({"goals": len(records), "succeeded": sum(r.get("state") == "SUCCEEDED" for r in records),
+                      "wall_s": wall, "per_host": {h: hosts.count(h) for h in sorted(set(hosts))}}))
 
 
 def main():

@@ -137,7 +137,10 @@ def run_on_pool(args, runs):
     import tempfile
     import tactex_pool
     tactex = os.path.join(args.build, "apps", "tactex")
-    pool = tactex_pool.Pool(tactex, args.domain, args.service, args.transport, args.discovery_server)
+    try:
+        pool = tactex_pool.Pool(tactex, args.domain, args.service, args.transport, args.discovery_server)
+    except tactex_pool.PoolError as e:
+        sys.exit("tactex_sweep: %s" % e)
     work = tempfile.mkdtemp(prefix="tactex_sweep_")
     goals = [("%s_%g" % (s, so), os.path.join(work, "%s_%g" % (s, so))) for s, so in runs]
     spec = dict(zip((g[1] for g in goals), runs))
@@ -164,7 +167,11 @@ def run_on_pool(args, runs):
         return Run(scene, standoff, rep["coverage_5mm"], rec.get("small", 0) + rec.get("large", 0),
                    rep.get("mean_error_mm"), rep.get("max_error_mm"), rep.get("chamfer_mm"), float("nan"))
 
-    results = pool.run(goals, command, done)
+    try:
+        results = pool.run(goals, command, done)
+    except tactex_pool.PoolError as e:
+        sys.exit("tactex_sweep: %s" % e)
+    results = [r if isinstance(r, Run) else Run(r.get("goal", "?"), 0.0, *([None] * 6)) for r in results]
     summary = pool.summary()
     print("pool: %s; %d goal(s) sent again after their instance died; outputs in %s" %
           (", ".join("%s on %s: %d" % (k, v["host"], v["goals"]) for k, v in sorted(summary["instances"].items())),

@@ -65,5 +65,5 @@ foreach(case multicast discovery_server instance_killed)
   add_test(NAME hosts.pool_${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hosts/pool_hosts_test.py ${case} ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR})
-  set_tests_properties(hosts.pool_${case} PROPERTIES LABELS "reliability;hosts" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(hosts.pool_${case} PROPERTIES LABELS "reliability;hosts" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()

@@ -294,8 +294,8 @@ void UseDiscoveryServers(const std::string& list, fdds::DomainParticipantQos& qo
 // (a result or cloud chunk over 64 KB, two clients at once). The fragment size
 // is the smaller of the datagram and a flow controller's bytes per period, so
 // the udp profile's asynchronous writers go through one of 60000 bytes per
-// 1 ms (60 MB/s each, over half a gigabit link), which leaves 5.5 KB for the
-// filter information. Shared memory (4 MiB messages) has the room already.
+// 1 ms (60 MB/s for the participant's asynchronous writers together, about
+// half a gigabit link), which leaves 5.5 KB for the filter information. Shared memory (4 MiB messages) has the room already.
 constexpr const char* kFragmentFlow = "tactex_udp_fragments";
 
 void AddFragmentFlow(fdds::DomainParticipantQos& qos) {

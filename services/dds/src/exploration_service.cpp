@@ -183,6 +183,10 @@ void ExplorationService::Impl::DispatchLoop() {
     SweepRetention();
     lap(5);
     if (Clock::now() - last_beat >= kHeartbeat) {
+      const double gap = std::chrono::duration<double, std::milli>(Clock::now() - last_beat).count();
+      if (gap > 2000.0)  // the wait and the scheduler count too: what the clients see
+        Warn("announcement " + std::to_string(static_cast<int>(gap)) +
+             " ms after the last one: clients count the service lost after 3 s without it");
       Announce();
       last_beat = Clock::now();
     }

@@ -22,7 +22,10 @@ struct TransportConfig {
   /// ROS_DISCOVERY_SERVER: the server at position i has id i, as
   /// `fastdds discovery -i i -l HOST -p PORT` starts it). Non-empty: the
   /// participant is a discovery CLIENT of them (no multicast; it finds only
-  /// the participants it shares a topic with). Empty: simple multicast discovery.
+  /// the participants it shares a topic with). Empty: simple multicast discovery
+  /// (Fast DDS 2.9 itself makes such a participant a discovery client when
+  /// the environment variable ROS_DISCOVERY_SERVER is set). Every position
+  /// must name a server: ids 0..n-1 in order.
   std::string discovery_server;
 };
 
