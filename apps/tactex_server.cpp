@@ -13,6 +13,7 @@
 
 #include "tactex_version.hpp"
 #include "tactex/dds/exploration_service.hpp"
+#include "tactex/dds/transport.hpp"
 
 namespace {
 
@@ -107,7 +108,10 @@ int main(int argc, char** argv) {
     if (!security.empty()) cfg.security_dir = security;
     if (no_ros2) cfg.ros2_face = false;
     if (!transport.empty()) cfg.transport.kind = transport;
-    if (!discovery_server.empty()) cfg.transport.discovery_server = discovery_server;
+    if (!discovery_server.empty()) {
+      tactex::dds::ParseDiscoveryServers(discovery_server, "--discovery-server");  // named as given
+      cfg.transport.discovery_server = discovery_server;
+    }
     if (!state_dir.empty()) cfg.state_dir = state_dir == "none" ? "" : state_dir;
     else if (cfg.state_dir.empty()) {
       const char* xdg = std::getenv("XDG_STATE_HOME");

@@ -143,7 +143,7 @@ def main():
     r = run([tactex, *stub, "--transport", "udp", "--out", os.path.join(work, "localudp")])
     check(r.returncode == 2 and "--local one is private" in r.stderr, f"--local --transport: {r.stderr!r}")
     r = run([os.path.join(build, "apps", "tactex-server"), "--discovery-server", "h:99999", "--state-dir", "none"])
-    check(r.returncode != 0 and "discovery_server entry 'h:99999'" in (r.stdout + r.stderr),
+    check(r.returncode != 0 and "--discovery-server entry 'h:99999'" in (r.stdout + r.stderr),
           f"tactex-server bad --discovery-server: exit {r.returncode}, {r.stdout + r.stderr!r}")
 
     # the live progress line in a 50-column terminal: every redraw fits, with a rate
