@@ -115,9 +115,8 @@ class Pool:
         threads = []
 
         def one(idx, instance):
-            slot = [True]  # the instance's slot, given back exactly once
             try:
-                attempt(idx, instance, slot)
+                attempt(idx, instance)
             except Exception as e:  # a record for every goal, or the batch would wait for it forever
                 self.log("pool: %s failed in the pool's own code: %r" % (goals[idx][0], e))
                 with self.lock:
@@ -125,13 +124,11 @@ class Pool:
                         records[idx] = {"goal": str(goals[idx][0]), "rc": -1, "error": repr(e),
                                         "attempts": attempts[idx]}
             finally:
-                with self.lock:
-                    if slot[0]:
-                        self.instances[instance]["inflight"] -= 1
-                        slot[0] = False
+                with self.lock:  # the instance's slot back, whatever the attempt did
+                    self.instances[instance]["inflight"] -= 1
                     self.lock.notify_all()
 
-        def attempt(idx, instance, slot):
+        def attempt(idx, instance):
             key, outdir = goals[idx]
             os.makedirs(outdir, exist_ok=True)
             log_path = outdir + ".explore.log"
@@ -159,8 +156,6 @@ class Pool:
                 self._cancel(text)  # it may only have been silent: never let it run on beside the resend
             with self.lock:
                 inst = self.instances[instance]
-                inst["inflight"] -= 1
-                slot[0] = False
                 attempts[idx].append({"instance": instance, "host": inst["host"], "rc": rc, "reason": reason,
                                       "instance_lost": lost, "queue_full": busy, "wall_s": round(wall, 2)})
                 if (lost or busy) and len(attempts[idx]) < MAX_ATTEMPTS:
@@ -172,13 +167,10 @@ class Pool:
                     self.log("pool: %s %s instance %s (host %s); sending it again" %
                              (key, "lost with" if lost else "refused (queue full) by", instance, inst["host"]))
                     pending.insert(0 if lost else len(pending), idx)
-                    self.lock.notify_all()
                     return
                 inst["ran"] += 1
             os.replace(log_path, os.path.join(outdir, "explore.log"))
             records[idx] = finish(key, outdir, rc, wall, attempts[idx])
-            with self.lock:
-                self.lock.notify_all()
 
         no_live_since = None
         with self.lock:

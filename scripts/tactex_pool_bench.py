@@ -25,11 +25,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import tactex_pool  # noqa: E402
+from tactex_experiments import explore_args, standoffs  # noqa: E402
 from tactex_netns import VirtualNet  # noqa: E402
-
-
-def standoffs(k):  # as tactex_experiments.py --poses K
-    return [0.054 + 0.012 * i / (k - 1) for i in range(k)] if k > 1 else [0.06]
+from tactex_sweep import scenes  # noqa: E402
 
 
 def batch(a):
@@ -41,8 +39,7 @@ def batch(a):
 
     def command(key, outdir):
         g = by_dir[outdir]
-        return ["--scene", g[2], "--steps", str(a.steps), "--param", "init.standoff=%.4f" % g[3], "--out", outdir,
-                "--force", "--quiet"]
+        return explore_args(g[2], outdir, a.steps, "tactex", g[3])
 
     def done(key, outdir, rc, wall, attempts):
         state = None
@@ -73,13 +70,13 @@ def main():
     ap.add_argument("--tactex", default=os.path.join(ROOT, "build", "apps", "tactex"))
     ap.add_argument("--batch", action="store_true", help=argparse.SUPPRESS)  # the client host's part
     a = ap.parse_args()
-    known = sorted(f[:-5] for f in os.listdir(os.path.join(ROOT, "models", "scenes")) if f.endswith(".yaml"))
+    known = scenes()
     a.scene_list = [s for s in a.scenes.split(",") if s] or known
     bad = [s for s in a.scene_list if s not in known]
     if bad:
         ap.error("--scenes: unknown %s (shipped: %s)" % (", ".join(bad), ", ".join(known)))
-    if not 1 <= a.poses <= 20 or not 1 <= a.steps <= 100000 or not 1 <= a.max_goals <= 64:
-        ap.error("--poses in [1, 20], --steps in [1, 100000], --max-goals in [1, 64]")
+    if not 2 <= a.poses <= 20 or not 1 <= a.steps <= 100000 or not 1 <= a.max_goals <= 64:
+        ap.error("--poses in [2, 20] (as tactex_experiments.py), --steps in [1, 100000], --max-goals in [1, 64]")
     if not 0 <= a.domain <= 232:
         ap.error("--domain must be in [0, 232]")
     a.out = os.path.abspath(a.out)
