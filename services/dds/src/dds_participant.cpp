@@ -276,8 +276,8 @@ void AddSecurity(const std::string& dir, fdds::DomainParticipantQos& qos) {
 // A discovery CLIENT of the servers listed (ids by position, as
 // `fastdds discovery -i ID` names them): it announces itself to them alone and
 // learns from them the participants it shares a topic with.
+// `list` passed ValidateTransport.
 void UseDiscoveryServers(const std::string& list, fdds::DomainParticipantQos& qos) {
-  ParseDiscoveryServers(list);  // the clear error first
   eprosima::fastdds::rtps::RemoteServerList_t servers;
   if (!eprosima::fastdds::rtps::load_environment_server_info(list, servers) || servers.empty())
     throw std::invalid_argument("discovery_server '" + list + "': Fast DDS cannot resolve it (HOST:PORT[;HOST:PORT])");
